@@ -1,0 +1,59 @@
+//! # auv-core
+//!
+//! The vocabulary every other auvlab crate speaks, and nothing else:
+//!
+//! * [`types`]: the fixed-size vectors of Fossen's notation (η, ν, τ) as nalgebra static types;
+//! * [`Dynamics`]: a continuous-time model `ẋ = f(t, x, u)` over a [`StateVector`];
+//! * [`integrate`]: the fixed-step classical RK4 used by every simulation (input held over the
+//!   step) and an adaptive Dormand–Prince 5(4) used by tests as an accuracy oracle;
+//! * [`Environment`] and [`Disturbance`]: what the ocean does to the vehicle (an external
+//!   body-frame force and an ocean current), so disturbance models plug into a vehicle model
+//!   without the model knowing about them ([`Disturbed`]).
+//!
+//! This crate has no I/O and depends on nothing in the workspace.
+
+pub mod environment;
+pub mod error;
+pub mod integrate;
+pub mod state;
+pub mod types;
+
+pub use environment::{
+    Disturbance, Disturbed, Environment, NoDisturbance, VehicleDynamics, VehicleSnapshot,
+};
+pub use error::CoreError;
+pub use integrate::{DormandPrince45, DormandPrinceSettings, Rk4};
+pub use state::StateVector;
+pub use types::*;
+
+/// A continuous-time dynamical system `ẋ = f(t, x, u)`.
+///
+/// The input `u` is whatever drives the system (actuator commands, a generalised force, …);
+/// integrators hold it constant over one step (zero-order hold).
+pub trait Dynamics {
+    /// The state that is integrated.
+    type State: StateVector;
+    /// The input held over one integration step.
+    type Input;
+
+    /// The state derivative `f(t, x, u)`.
+    fn derivative(&self, t: f64, x: &Self::State, u: &Self::Input) -> Self::State;
+
+    /// Maps a state back onto the manifold it lives on after an integration step
+    /// (for example, renormalises a unit quaternion). The default does nothing.
+    #[inline]
+    fn project(&self, _x: &mut Self::State) {}
+}
+
+impl<D: Dynamics + ?Sized> Dynamics for &D {
+    type State = D::State;
+    type Input = D::Input;
+    #[inline]
+    fn derivative(&self, t: f64, x: &Self::State, u: &Self::Input) -> Self::State {
+        (**self).derivative(t, x, u)
+    }
+    #[inline]
+    fn project(&self, x: &mut Self::State) {
+        (**self).project(x)
+    }
+}

@@ -1,0 +1,58 @@
+//! `auvlab`: the command line of the auvlab workspace.
+//!
+//! Every subcommand lives in its own module; this file only parses and dispatches.
+//! Bad input (a missing or unknown field, a value out of range) exits with code 2 and a
+//! message that names the field; a run that fails at run time exits with code 1.
+
+mod optimize;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Simulation, control and optimisation of the REMUS 100 AUV (Prestero's 6-DOF model).
+#[derive(Debug, Parser)]
+#[command(name = "auvlab", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run the vehicle model open loop from a scenario file (or the embedded default).
+    Simulate(simulate::SimulateArgs),
+    /// Run a metaheuristic on a benchmark function, several seeded runs, and summarise.
+    Optimize(optimize::OptimizeArgs),
+}
+
+/// An error that is the user's input, not the program's failure: exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct InputError(pub String);
+
+impl InputError {
+    /// Wraps any displayable error as an input error.
+    pub fn from_display(e: impl std::fmt::Display) -> anyhow::Error {
+        anyhow::Error::new(InputError(e.to_string()))
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate(args) => simulate::run(args),
+        Command::Optimize(args) => optimize::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            if e.downcast_ref::<InputError>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! disturbances (under construction in this change).

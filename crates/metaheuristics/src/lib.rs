@@ -1,0 +1,1 @@
+//! metaheuristics (under construction in this change).

@@ -1,0 +1,1 @@
+//! rbf-network (under construction in this change).
