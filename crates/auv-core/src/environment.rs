@@ -163,9 +163,7 @@ impl<V: VehicleDynamics + ?Sized, D: Disturbance + ?Sized> Dynamics for Disturbe
     type Input = V::Input;
     #[inline]
     fn derivative(&self, t: f64, x: &Self::State, u: &Self::Input) -> Self::State {
-        let env = self
-            .disturbance
-            .environment(t, &self.vehicle.snapshot(x));
+        let env = self.disturbance.environment(t, &self.vehicle.snapshot(x));
         self.vehicle.derivative_in(t, x, u, &env)
     }
     #[inline]

@@ -223,7 +223,11 @@ impl DormandPrince45 {
                 let mut err_vec = 0.0;
                 for i in 0..xa.len() {
                     let e = h_try
-                        * (E1 * c1[i] + E3 * c3[i] + E4 * c4[i] + E5 * c5[i] + E6 * c6[i]
+                        * (E1 * c1[i]
+                            + E3 * c3[i]
+                            + E4 * c4[i]
+                            + E5 * c5[i]
+                            + E6 * c6[i]
                             + E7 * c7[i]);
                     let sc = s.atol + s.rtol * xa[i].abs().max(xb[i].abs());
                     err_vec += (e / sc) * (e / sc);

@@ -1,1 +1,40 @@
-//! placeholder
+//! # auv-dynamics
+//!
+//! Prestero's six-degree-of-freedom model of the REMUS 100 AUV (T. Prestero, *Verification of
+//! a Six-Degree of Freedom Simulation Model for the REMUS Autonomous Underwater Vehicle*, MIT
+//! 2001), written in Fossen's notation (the paper's eq. 1 and Appendix A):
+//!
+//! ```text
+//! M_s ν̇ = f_hs(η) + f_rb(ν) + f_hd(ν_r) + τ + τ_env + M_A ν̇_c        (body frame)
+//! η̇ = J(η) ν                                                          (kinematics)
+//! ```
+//!
+//! * [`RemusParams`]: every coefficient under Prestero's name, loadable from TOML, with
+//!   Prestero's set embedded as the default vehicle;
+//! * [`Remus`]: the model (constant mass matrix M_s of eq. A.1 inverted once), the force sums
+//!   ΣX…ΣN, the actuator and generalised-force inputs ([`ControlInput`]);
+//! * two state representations that integrate the same equations: [`EulerForm`] (12 states
+//!   (ν, η), Euler-angle kinematics, the form of the paper and of most ports) and
+//!   [`QuaternionForm`] (13 states, attitude as a unit quaternion: no trigonometry and no
+//!   singularity in the integrator; the fast path);
+//! * [`earth`]: the earth-fixed form of eqs. (6)–(8): M_η, C_η, D_η, g_η, G(ζ), R(ζ);
+//! * [`sim`]: fixed-step open-loop runs.
+//!
+//! Sign conventions (Prestero): a positive rudder angle δr produces +Y at the tail and a
+//! negative yaw moment, turning the vehicle to port; a positive stern-plane angle δs
+//! produces −Z at the tail and a negative pitch moment, pitching the nose down.
+
+pub mod earth;
+mod error;
+pub mod forms;
+pub mod input;
+pub mod kinematics;
+mod model;
+mod params;
+pub mod sim;
+
+pub use error::DynamicsError;
+pub use forms::{EulerForm, QuaternionForm, VehicleState};
+pub use input::{ActuatorCommand, ControlInput, InputLimits};
+pub use model::Remus;
+pub use params::{PRESTERO_REMUS_TOML, RemusParams};

@@ -1,0 +1,89 @@
+//! Inputs to the vehicle: actuators, or a generalised 6-DOF force, through one type.
+
+use auv_core::Tau;
+
+/// Fin and propeller commands (Prestero's actuators).
+///
+/// Signs (Prestero): +δr (rudder) gives +Y at the tail and a negative yaw moment, turning the
+/// vehicle to port; +δs (stern plane) gives −Z at the tail and a negative pitch moment,
+/// pitching the nose down.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatorCommand {
+    /// Rudder angle δr (rad), saturated at ±`delta_max`.
+    pub rudder: f64,
+    /// Stern-plane angle δs (rad), saturated at ±`delta_max`.
+    pub stern_plane: f64,
+    /// Propeller thrust X_prop (N).
+    pub thrust: f64,
+    /// Propeller torque K_prop (N·m).
+    pub torque: f64,
+}
+
+/// The vehicle's input, held over one integration step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ControlInput {
+    /// Fins and propeller: τ = [X_prop, Y_uuδr u_r² δr, Z_uuδs u_r² δs, K_prop, M_uuδs u_r² δs,
+    /// N_uuδr u_r² δr], with u_r the relative surge speed.
+    Actuators(ActuatorCommand),
+    /// A generalised body-frame force τ = [X, Y, Z, K, M, N] (the paper's control force of
+    /// eq. 1), saturated per axis at ±`tau_max`. It replaces fins and propeller entirely.
+    Generalized(Tau),
+}
+
+/// Saturation limits of the inputs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InputLimits {
+    /// Fin deflection limit (rad), both fins.
+    pub delta_max: f64,
+    /// Per-axis limit of the generalised force (N, N·m); `f64::INFINITY` means unlimited.
+    pub tau_max: Tau,
+}
+
+impl InputLimits {
+    /// Saturates an input: fins at ±δ_max, generalised forces per axis at ±τ_max.
+    #[inline]
+    pub fn saturate(&self, input: &ControlInput) -> ControlInput {
+        match *input {
+            ControlInput::Actuators(a) => ControlInput::Actuators(ActuatorCommand {
+                rudder: a.rudder.clamp(-self.delta_max, self.delta_max),
+                stern_plane: a.stern_plane.clamp(-self.delta_max, self.delta_max),
+                ..a
+            }),
+            ControlInput::Generalized(t) => ControlInput::Generalized(Tau::from_fn(|i, _| {
+                t[i].clamp(-self.tau_max[i], self.tau_max[i])
+            })),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn saturation_clamps_each_axis() {
+        let lim = InputLimits {
+            delta_max: 0.2,
+            tau_max: Tau::new(1.0, 2.0, 3.0, 4.0, 5.0, f64::INFINITY),
+        };
+        let s = lim.saturate(&ControlInput::Generalized(Tau::new(
+            5.0, -5.0, 1.0, -1.0, 9.0, 1e9,
+        )));
+        assert_eq!(
+            s,
+            ControlInput::Generalized(Tau::new(1.0, -2.0, 1.0, -1.0, 5.0, 1e9))
+        );
+        let a = lim.saturate(&ControlInput::Actuators(ActuatorCommand {
+            rudder: 0.5,
+            stern_plane: -0.5,
+            thrust: 3.0,
+            torque: -0.5,
+        }));
+        match a {
+            ControlInput::Actuators(a) => {
+                assert_eq!((a.rudder, a.stern_plane, a.thrust), (0.2, -0.2, 3.0))
+            }
+            _ => unreachable!(),
+        }
+    }
+}

@@ -1,0 +1,206 @@
+//! Kinematics: NED earth frame, body frame, ZYX Euler angles and unit quaternions.
+//!
+//! η = [x, y, z, φ, θ, ψ], ν = [u, v, w, p, q, r], η̇ = J(η) ν with J = diag(R(Θ), T(Θ))
+//! (Fossen 2011, eq. 2.40; the paper's J_η of eq. 6).
+
+use auv_core::{Eta, Mat3, Mat6, Nu, Vec3};
+use nalgebra::{Vector4, matrix};
+
+/// Skew-symmetric matrix S(a), with S(a) b = a × b.
+#[inline]
+pub fn skew(a: &Vec3) -> Mat3 {
+    matrix![0.0, -a.z, a.y; a.z, 0.0, -a.x; -a.y, a.x, 0.0]
+}
+
+/// Rotation body → NED for ZYX Euler angles, R = R_z(ψ) R_y(θ) R_x(φ) (Fossen 2011, eq. 2.18).
+#[inline]
+pub fn rotation_zyx(phi: f64, theta: f64, psi: f64) -> Mat3 {
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    let (spsi, cpsi) = psi.sin_cos();
+    matrix![
+        cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth;
+        spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi;
+        -sth, cth * sphi, cth * cphi
+    ]
+}
+
+/// Euler-angle rate matrix T(Θ), Θ̇ = T(Θ) ω (Fossen 2011, eq. 2.29). Singular at θ = ±π/2.
+#[inline]
+pub fn euler_rate_matrix(phi: f64, theta: f64) -> Mat3 {
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    let tth = sth / cth;
+    matrix![
+        1.0, sphi * tth, cphi * tth;
+        0.0, cphi, -sphi;
+        0.0, sphi / cth, cphi / cth
+    ]
+}
+
+/// Inverse of T(Θ): ω = T(Θ)⁻¹ Θ̇ (Fossen 2011, eq. 2.28); defined everywhere.
+#[inline]
+pub fn euler_rate_matrix_inv(phi: f64, theta: f64) -> Mat3 {
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    matrix![
+        1.0, 0.0, -sth;
+        0.0, cphi, cth * sphi;
+        0.0, -sphi, cth * cphi
+    ]
+}
+
+/// The 6-DOF kinematic transformation J(η) = diag(R(Θ), T(Θ)) (the paper's J_η, eq. 6).
+pub fn j_matrix(eta: &Eta) -> Mat6 {
+    let mut j = Mat6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&rotation_zyx(eta[3], eta[4], eta[5]));
+    j.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&euler_rate_matrix(eta[3], eta[4]));
+    j
+}
+
+/// J(η)⁻¹ = diag(Rᵀ, T⁻¹).
+pub fn j_inverse(eta: &Eta) -> Mat6 {
+    let mut j = Mat6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&rotation_zyx(eta[3], eta[4], eta[5]).transpose());
+    j.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&euler_rate_matrix_inv(eta[3], eta[4]));
+    j
+}
+
+/// J̇(η, ν) = dJ/dt along the motion: Ṙ = R S(ω) and Ṫ = ∂T/∂φ φ̇ + ∂T/∂θ θ̇
+/// (needed by C_η of eq. 6).
+pub fn j_dot(eta: &Eta, nu: &Nu) -> Mat6 {
+    let (phi, theta) = (eta[3], eta[4]);
+    let omega = Vec3::new(nu[3], nu[4], nu[5]);
+    let r = rotation_zyx(phi, theta, eta[5]);
+    let t = euler_rate_matrix(phi, theta);
+    let rates = t * omega;
+    let (phid, thetad) = (rates.x, rates.y);
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    let tth = sth / cth;
+    let c2 = cth * cth;
+    let dt_dphi = matrix![
+        0.0, cphi * tth, -sphi * tth;
+        0.0, -sphi, -cphi;
+        0.0, cphi / cth, -sphi / cth
+    ];
+    let dt_dtheta = matrix![
+        0.0, sphi / c2, cphi / c2;
+        0.0, 0.0, 0.0;
+        0.0, sphi * sth / c2, cphi * sth / c2
+    ];
+    let mut jd = Mat6::zeros();
+    jd.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(r * skew(&omega)));
+    jd.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(dt_dphi * phid + dt_dtheta * thetad));
+    jd
+}
+
+/// Unit quaternion q = [η, ε₁, ε₂, ε₃] (scalar first, Fossen's convention) from ZYX Euler
+/// angles (Fossen 2011, eq. 2.61 via the rotation matrix, computed directly).
+pub fn quaternion_from_euler(phi: f64, theta: f64, psi: f64) -> Vector4<f64> {
+    let (sp, cp) = (0.5 * phi).sin_cos();
+    let (st, ct) = (0.5 * theta).sin_cos();
+    let (ss, cs) = (0.5 * psi).sin_cos();
+    Vector4::new(
+        cs * ct * cp + ss * st * sp,
+        cs * ct * sp - ss * st * cp,
+        cs * st * cp + ss * ct * sp,
+        ss * ct * cp - cs * st * sp,
+    )
+}
+
+/// Rotation body → NED of a unit quaternion, R(q) = I + 2η S(ε) + 2 S(ε)² (Fossen 2011, eq. 2.63).
+/// The quaternion is used as given (it should be unit norm).
+#[inline(always)]
+pub fn rotation_from_quaternion(q: &Vector4<f64>) -> Mat3 {
+    let (e0, e1, e2, e3) = (q[0], q[1], q[2], q[3]);
+    let (e11, e22, e33) = (e1 * e1, e2 * e2, e3 * e3);
+    let (e12, e13, e23) = (e1 * e2, e1 * e3, e2 * e3);
+    let (e01, e02, e03) = (e0 * e1, e0 * e2, e0 * e3);
+    matrix![
+        1.0 - 2.0 * (e22 + e33), 2.0 * (e12 - e03), 2.0 * (e13 + e02);
+        2.0 * (e12 + e03), 1.0 - 2.0 * (e11 + e33), 2.0 * (e23 - e01);
+        2.0 * (e13 - e02), 2.0 * (e23 + e01), 1.0 - 2.0 * (e11 + e22)
+    ]
+}
+
+/// ZYX Euler angles (φ, θ, ψ) of a rotation matrix, φ and ψ in (−π, π].
+#[inline]
+pub fn euler_from_rotation(r: &Mat3) -> Vec3 {
+    let theta = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
+    Vec3::new(
+        r[(2, 1)].atan2(r[(2, 2)]),
+        theta,
+        r[(1, 0)].atan2(r[(0, 0)]),
+    )
+}
+
+/// Quaternion kinematics q̇ = T_q(q) ω = ½ [−εᵀω; ηω + ε × ω] (Fossen 2011, eq. 2.78).
+#[inline(always)]
+pub fn quaternion_rate(q: &Vector4<f64>, w: &Vec3) -> Vector4<f64> {
+    let (e0, e1, e2, e3) = (q[0], q[1], q[2], q[3]);
+    Vector4::new(
+        -0.5 * (e1 * w.x + e2 * w.y + e3 * w.z),
+        0.5 * (e0 * w.x + e2 * w.z - e3 * w.y),
+        0.5 * (e0 * w.y + e3 * w.x - e1 * w.z),
+        0.5 * (e0 * w.z + e1 * w.y - e2 * w.x),
+    )
+}
+
+/// Unwraps `angle` (in (−π, π]) to the branch closest to `previous`.
+#[inline]
+pub fn unwrap_near(angle: f64, previous: f64) -> f64 {
+    use std::f64::consts::TAU;
+    angle + TAU * ((previous - angle) / TAU).round()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn quaternion_and_euler_rotations_agree() {
+        for &(phi, theta, psi) in &[(0.1, -0.2, 0.3), (2.5, 1.2, -3.0), (-1.0, -1.4, 0.7)] {
+            let q = quaternion_from_euler(phi, theta, psi);
+            assert_relative_eq!(q.norm(), 1.0, epsilon = 1e-14);
+            let r1 = rotation_zyx(phi, theta, psi);
+            let r2 = rotation_from_quaternion(&q);
+            assert_relative_eq!(r1, r2, epsilon = 1e-14);
+            let e = euler_from_rotation(&r1);
+            assert_relative_eq!(e, Vec3::new(phi, theta, psi), epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn t_inverse_is_inverse() {
+        let t = euler_rate_matrix(0.4, -0.9);
+        let ti = euler_rate_matrix_inv(0.4, -0.9);
+        assert_relative_eq!(t * ti, Mat3::identity(), epsilon = 1e-13);
+    }
+
+    #[test]
+    fn j_dot_matches_finite_difference() {
+        let eta = Eta::new(1.0, 2.0, 3.0, 0.3, -0.4, 0.8);
+        let nu = Nu::new(1.2, 0.1, -0.2, 0.3, -0.2, 0.4);
+        let h = 1e-6;
+        let j = j_matrix(&eta);
+        let eta2 = eta + j * nu * h;
+        let eta0 = eta - j * nu * h;
+        let fd = (j_matrix(&eta2) - j_matrix(&eta0)) / (2.0 * h);
+        assert_relative_eq!(j_dot(&eta, &nu), fd, epsilon = 1e-6);
+    }
+
+    #[test]
+    fn unwrap_picks_nearest_branch() {
+        use std::f64::consts::PI;
+        assert_relative_eq!(unwrap_near(-PI + 0.1, PI - 0.1), PI + 0.1, epsilon = 1e-12);
+        assert_relative_eq!(unwrap_near(0.2, 4.0 * PI), 4.0 * PI + 0.2, epsilon = 1e-12);
+    }
+}
