@@ -14,6 +14,9 @@ pub struct Environment {
     /// External generalised force in the body frame [X, Y, Z, K, M, N] (N, N·m): wave loads,
     /// lumped uncertainty d_i, … It is added to the right-hand side of M ν̇ = Σ forces.
     pub force: Tau,
+    /// Additive body acceleration [u̇, v̇, ẇ, ṗ, q̇, ṙ] (m/s², rad/s²): the lumped uncertainty
+    /// d_i of the paper's Section 2, U̇_s = M_s⁻¹ K_s + d_i, added after the mass matrix.
+    pub acceleration: Nu,
     /// Ocean-current velocity in the NED frame (m/s). The model uses the relative velocity
     /// ν_r = ν − ν_c in its hydrodynamic terms (the paper's eq. 3; Fossen 2011, §8.3).
     pub current: Vec3,
@@ -25,6 +28,7 @@ impl Environment {
     /// No force and no current.
     pub const CALM: Environment = Environment {
         force: Tau::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        acceleration: Nu::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
         current: Vec3::new(0.0, 0.0, 0.0),
         current_rate: Vec3::new(0.0, 0.0, 0.0),
     };
@@ -32,6 +36,7 @@ impl Environment {
     /// `true` when every component is finite.
     pub fn is_finite(&self) -> bool {
         self.force.iter().all(|v| v.is_finite())
+            && self.acceleration.iter().all(|v| v.is_finite())
             && self.current.iter().all(|v| v.is_finite())
             && self.current_rate.iter().all(|v| v.is_finite())
     }
@@ -48,6 +53,7 @@ impl core::ops::Add for Environment {
     fn add(self, o: Environment) -> Environment {
         Environment {
             force: self.force + o.force,
+            acceleration: self.acceleration + o.acceleration,
             current: self.current + o.current,
             current_rate: self.current_rate + o.current_rate,
         }

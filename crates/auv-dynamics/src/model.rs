@@ -238,7 +238,8 @@ impl Remus {
     ///
     /// With an ocean current v_c (NED), ν_c = Rᵀ v_c drives the hydrodynamic terms through
     /// ν_r = ν − ν_c, and the added-mass inertia M_A ν̇_r = M_A ν̇ − M_A ν̇_c adds M_A ν̇_c to the
-    /// right-hand side with ν̇_c = Rᵀ v̇_c − ω × ν_c (Fossen 2011, §10.3).
+    /// right-hand side with ν̇_c = Rᵀ v̇_c − ω × ν_c (Fossen 2011, §10.3). The environment's
+    /// lumped acceleration d_i is added last (the paper's U̇_s = M_s⁻¹ K_s + d_i).
     #[inline(always)]
     pub fn body_acceleration(
         &self,
@@ -268,7 +269,7 @@ impl Remus {
         } else {
             rhs += self.hydrodynamic(nu) + self.control_force(input, nu[0]);
         }
-        self.m_s_inv * rhs
+        self.m_s_inv * rhs + env.acceleration
     }
 
     /// All non-control, non-environment forces on the right-hand side at zero current:
