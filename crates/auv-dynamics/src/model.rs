@@ -4,6 +4,7 @@ use crate::input::{ActuatorCommand, ControlInput, InputLimits};
 use crate::kinematics::skew;
 use crate::{DynamicsError, RemusParams};
 use auv_core::{Environment, Mat3, Mat6, Nu, Tau, Vec3};
+use nalgebra::Matrix3;
 
 /// Prestero's REMUS 100 model, ready to evaluate.
 ///
@@ -21,6 +22,42 @@ pub struct Remus {
     /// W r_g − B r_b (N·m), the lever of the restoring moment.
     restoring_lever: Vec3,
     limits: InputLimits,
+    /// The fused kernel for laterally symmetric vehicles, when it applies.
+    symmetric: Option<SymmetricKernel>,
+}
+
+/// Prestero's force sums regrouped for a vehicle with x_g = y_g = 0 and no products of
+/// inertia (every torpedo-shaped AUV, REMUS among them): the rigid-body Coriolis terms merge
+/// into the hydrodynamic coefficients exactly as in Prestero's own sums (for example
+/// (X_wq − m) wq), and M_s splits into a longitudinal block {u, w, q} and a lateral block
+/// {v, p, r}, so M_s⁻¹ is two 3×3 blocks. Used at zero current; equal to the explicit sums
+/// to rounding (tested).
+#[derive(Debug, Clone, PartialEq)]
+struct SymmetricKernel {
+    /// M_s⁻¹ restricted to (u, w, q) × (X, Z, M).
+    lon_inv: Matrix3<f64>,
+    /// M_s⁻¹ restricted to (v, p, r) × (Y, K, N).
+    lat_inv: Matrix3<f64>,
+    c: MergedCoefficients,
+}
+
+/// Merged coefficients (names: force row, then monomial).
+#[derive(Debug, Clone, PartialEq)]
+struct MergedCoefficients {
+    x_wq: f64,
+    x_vr: f64,
+    x_pr: f64,
+    y_wp: f64,
+    y_ur: f64,
+    y_qr: f64,
+    z_uq: f64,
+    z_vp: f64,
+    z_pp_qq: f64,
+    k_qr: f64,
+    k_wp_ur: f64,
+    m_rp: f64,
+    m_vr_wq: f64,
+    n_pq: f64,
 }
 
 impl Remus {
@@ -77,7 +114,7 @@ impl Remus {
             delta_max: p.delta_max,
             tau_max: Tau::repeat(f64::INFINITY),
         };
-        Ok(Self {
+        let mut model = Self {
             params,
             m_rb,
             m_a,
@@ -87,7 +124,111 @@ impl Remus {
             inertia,
             restoring_lever,
             limits,
+            symmetric: None,
+        };
+        model.symmetric = model.symmetric_kernel();
+        Ok(model)
+    }
+
+    /// Builds the fused kernel if the vehicle is laterally symmetric in mass (see
+    /// [`SymmetricKernel`]): x_g = y_g = 0, no products of inertia, and M_s exactly
+    /// block-decoupled between {u, w, q} and {v, p, r}.
+    fn symmetric_kernel(&self) -> Option<SymmetricKernel> {
+        let p = &self.params;
+        if p.xg != 0.0 || p.yg != 0.0 || p.ixy != 0.0 || p.ixz != 0.0 || p.iyz != 0.0 {
+            return None;
+        }
+        const LON: [usize; 3] = [0, 2, 4];
+        const LAT: [usize; 3] = [1, 3, 5];
+        for &i in &LON {
+            for &j in &LAT {
+                if self.m_s[(i, j)] != 0.0 || self.m_s[(j, i)] != 0.0 {
+                    return None;
+                }
+            }
+        }
+        let block = |idx: [usize; 3]| Matrix3::from_fn(|i, j| self.m_s[(idx[i], idx[j])]);
+        let lon_inv = block(LON).try_inverse()?;
+        let lat_inv = block(LAT).try_inverse()?;
+        let m = p.mass;
+        let zg = p.zg;
+        Some(SymmetricKernel {
+            lon_inv,
+            lat_inv,
+            c: MergedCoefficients {
+                x_wq: p.xwq - m,
+                x_vr: p.xvr + m,
+                x_pr: -m * zg,
+                y_wp: p.ywp + m,
+                y_ur: p.yur - m,
+                y_qr: -m * zg,
+                z_uq: p.zuq + m,
+                z_vp: p.zvp - m,
+                z_pp_qq: m * zg,
+                k_qr: -(p.izz - p.iyy),
+                k_wp_ur: -m * zg,
+                m_rp: p.mrp - (p.ixx - p.izz),
+                m_vr_wq: m * zg,
+                n_pq: p.npq - (p.iyy - p.ixx),
+            },
         })
+    }
+
+    /// The fused zero-current kernel: Prestero's sums as he writes them (section 7a of the
+    /// parameter notes), then the two 3×3 blocks of M_s⁻¹.
+    #[inline(always)]
+    fn symmetric_acceleration(&self, k: &SymmetricKernel, nu: &Nu, gb: &Vec3, tau: &Tau) -> Nu {
+        let p = &self.params;
+        let c = &k.c;
+        let (u, v, w, pp, q, r) = (nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]);
+        let hs = self.restoring(gb);
+        let x = hs[0]
+            + p.xuu * u.abs() * u
+            + c.x_wq * w * q
+            + p.xqq * q * q
+            + c.x_vr * v * r
+            + p.xrr * r * r
+            + c.x_pr * pp * r
+            + tau[0];
+        let y = hs[1]
+            + p.yvv * v.abs() * v
+            + p.yrr * r.abs() * r
+            + p.yuv * u * v
+            + c.y_wp * w * pp
+            + c.y_ur * u * r
+            + p.ypq * pp * q
+            + c.y_qr * q * r
+            + tau[1];
+        let z = hs[2]
+            + p.zww * w.abs() * w
+            + p.zqq * q.abs() * q
+            + p.zuw * u * w
+            + c.z_uq * u * q
+            + c.z_vp * v * pp
+            + p.zrp * r * pp
+            + c.z_pp_qq * (pp * pp + q * q)
+            + tau[2];
+        let kk = hs[3] + p.kpp * pp.abs() * pp + c.k_qr * q * r + c.k_wp_ur * (w * pp - u * r) + tau[3];
+        let mm = hs[4]
+            + p.mww * w.abs() * w
+            + p.mqq * q.abs() * q
+            + p.muq * u * q
+            + p.mvp * v * pp
+            + c.m_rp * r * pp
+            + c.m_vr_wq * (v * r - w * q)
+            + p.muw * u * w
+            + tau[4];
+        let nn = hs[5]
+            + p.nvv * v.abs() * v
+            + p.nrr * r.abs() * r
+            + p.nuv * u * v
+            + p.nur * u * r
+            + p.nwp * w * pp
+            + c.n_pq * pp * q
+            + tau[5];
+        let lon = k.lon_inv * Vec3::new(x, z, mm);
+        let lat = k.lat_inv * Vec3::new(y, kk, nn);
+        Nu::new(lon.x, lat.x, lon.y, lat.y, lon.z, lat.z)
     }
 
     /// Replaces the input limits (fin limit and per-axis generalised-force limits).
@@ -125,6 +266,12 @@ impl Remus {
     /// M_s = M_RB + M_A, the paper's eq. (A.1).
     pub fn mass_matrix(&self) -> &Mat6 {
         &self.m_s
+    }
+
+    /// `true` when the fused kernel for laterally symmetric vehicles is in use at zero
+    /// current (x_g = y_g = 0, no products of inertia).
+    pub fn uses_symmetric_kernel(&self) -> bool {
+        self.symmetric.is_some()
     }
 
     /// M_s⁻¹ (computed once).
@@ -216,20 +363,23 @@ impl Remus {
     /// The control force τ of an input at relative surge speed `u_r`, after saturation.
     #[inline(always)]
     pub fn control_force(&self, input: &ControlInput, u_r: f64) -> Tau {
-        match self.limits.saturate(input) {
+        let lim = &self.limits;
+        match input {
             ControlInput::Actuators(a) => {
                 let p = &self.params;
                 let uu = u_r * u_r;
+                let dr = a.rudder.clamp(-lim.delta_max, lim.delta_max);
+                let ds = a.stern_plane.clamp(-lim.delta_max, lim.delta_max);
                 Tau::new(
                     a.thrust,
-                    p.yuudr * uu * a.rudder,
-                    p.zuuds * uu * a.stern_plane,
+                    p.yuudr * uu * dr,
+                    p.zuuds * uu * ds,
                     a.torque,
-                    p.muuds * uu * a.stern_plane,
-                    p.nuudr * uu * a.rudder,
+                    p.muuds * uu * ds,
+                    p.nuudr * uu * dr,
                 )
             }
-            ControlInput::Generalized(t) => t,
+            ControlInput::Generalized(t) => t.zip_map(&lim.tau_max, |v, m| v.clamp(-m, m)),
         }
     }
 
@@ -249,27 +399,45 @@ impl Remus {
         env: &Environment,
     ) -> Nu {
         let gb = Vec3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
-        let mut rhs = self.restoring(&gb) + self.rigid_body_coriolis(nu) + env.force;
         let has_current = env.current != Vec3::zeros() || env.current_rate != Vec3::zeros();
-        if has_current {
-            let w = Vec3::new(nu[3], nu[4], nu[5]);
-            let nuc = rot.transpose() * env.current;
-            let nuc_dot = rot.transpose() * env.current_rate - w.cross(&nuc);
-            let nu_r = Nu::new(
-                nu[0] - nuc.x,
-                nu[1] - nuc.y,
-                nu[2] - nuc.z,
-                nu[3],
-                nu[4],
-                nu[5],
-            );
-            let nuc_dot6 = Nu::new(nuc_dot.x, nuc_dot.y, nuc_dot.z, 0.0, 0.0, 0.0);
-            rhs +=
-                self.hydrodynamic(&nu_r) + self.control_force(input, nu_r[0]) + self.m_a * nuc_dot6;
-        } else {
-            rhs += self.hydrodynamic(nu) + self.control_force(input, nu[0]);
+        if !has_current {
+            if let Some(k) = &self.symmetric {
+                let tau = self.control_force(input, nu[0]) + env.force;
+                return self.symmetric_acceleration(k, nu, &gb, &tau) + env.acceleration;
+            }
+            let rhs = self.restoring(&gb)
+                + self.rigid_body_coriolis(nu)
+                + self.hydrodynamic(nu)
+                + self.control_force(input, nu[0])
+                + env.force;
+            return &self.m_s_inv * rhs + env.acceleration;
         }
-        self.m_s_inv * rhs + env.acceleration
+        self.body_acceleration_explicit(nu, rot, input, env)
+    }
+
+    /// The same body accelerations as [`Remus::body_acceleration`], always through the
+    /// explicit force sums (the general path that a current takes). For tests and for
+    /// readers: it is the model as written in `docs/model.md`.
+    pub fn body_acceleration_explicit(
+        &self,
+        nu: &Nu,
+        rot: &Mat3,
+        input: &ControlInput,
+        env: &Environment,
+    ) -> Nu {
+        let gb = Vec3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
+        let w = Vec3::new(nu[3], nu[4], nu[5]);
+        let nuc = rot.transpose() * env.current;
+        let nuc_dot = rot.transpose() * env.current_rate - w.cross(&nuc);
+        let nu_r = Nu::new(nu[0] - nuc.x, nu[1] - nuc.y, nu[2] - nuc.z, nu[3], nu[4], nu[5]);
+        let nuc_dot6 = Nu::new(nuc_dot.x, nuc_dot.y, nuc_dot.z, 0.0, 0.0, 0.0);
+        let rhs = self.restoring(&gb)
+            + self.rigid_body_coriolis(nu)
+            + env.force
+            + self.hydrodynamic(&nu_r)
+            + self.control_force(input, nu_r[0])
+            + self.m_a * nuc_dot6;
+        &self.m_s_inv * rhs + env.acceleration
     }
 
     /// All non-control, non-environment forces on the right-hand side at zero current:

@@ -86,8 +86,8 @@ pub struct Sample {
 /// Runs the model open loop with a constant input: RK4 on the quaternion form at a fixed
 /// step, the disturbance evaluated at every RK4 stage, one [`Sample`] per output interval.
 ///
-/// Stops with an error (and no further rows) if the state becomes non-finite or |θ| reaches
-/// `pitch_limit`.
+/// Fails if the state becomes non-finite or |θ| reaches `pitch_limit`; see
+/// [`simulate_open_loop_partial`] to keep the rows written before the failure.
 pub fn simulate_open_loop<D: Disturbance + ?Sized>(
     model: &Remus,
     disturbance: &D,
@@ -96,7 +96,29 @@ pub fn simulate_open_loop<D: Disturbance + ?Sized>(
     timing: &RunTiming,
     pitch_limit: f64,
 ) -> Result<Vec<Sample>, DynamicsError> {
+    let (rows, stop) =
+        simulate_open_loop_partial(model, disturbance, initial, input, timing, pitch_limit)?;
+    match stop {
+        None => Ok(rows),
+        Some(e) => Err(e),
+    }
+}
+
+/// As [`simulate_open_loop`], but a run that stops early returns the rows written so far
+/// (all finite, all inside the envelope) together with the reason it stopped. Invalid
+/// settings or initial state are still an `Err`.
+pub fn simulate_open_loop_partial<D: Disturbance + ?Sized>(
+    model: &Remus,
+    disturbance: &D,
+    initial: &VehicleState,
+    input: &ControlInput,
+    timing: &RunTiming,
+    pitch_limit: f64,
+) -> Result<(Vec<Sample>, Option<DynamicsError>), DynamicsError> {
     let (n, every) = timing.steps()?;
+    if !(pitch_limit.is_finite() && pitch_limit > 0.0 && pitch_limit < std::f64::consts::FRAC_PI_2) {
+        return Err(DynamicsError::invalid("pitch_limit", pitch_limit, "must be in (0, pi/2)"));
+    }
     check_state(initial, 0.0, pitch_limit)?;
     let form = QuaternionForm(model);
     let plant = Disturbed::new(&form, disturbance);
@@ -117,18 +139,20 @@ pub fn simulate_open_loop<D: Disturbance + ?Sized>(
         // −sin θ = R₃₁ = 2(ε₁ε₃ − ηε₂): the envelope check needs no trigonometry.
         let sin_theta = -2.0 * (x[10] * x[12] - x[9] * x[11]);
         if !x.iter().all(|v| v.is_finite()) {
-            return Err(DynamicsError::NonFinite {
+            let e = DynamicsError::NonFinite {
                 t,
                 what: "vehicle state".into(),
-            });
+            };
+            return Ok((out, Some(e)));
         }
         if sin_theta.abs() >= sin_limit {
             let s = VehicleState::from_quaternion_vector(&x, Some(&last));
-            return Err(DynamicsError::PitchSingularity {
+            let e = DynamicsError::PitchSingularity {
                 t,
                 theta_deg: s.eta[4].to_degrees(),
                 limit_deg: pitch_limit.to_degrees(),
-            });
+            };
+            return Ok((out, Some(e)));
         }
         if k % every == 0 {
             let s = VehicleState::from_quaternion_vector(&x, Some(&last));
@@ -136,7 +160,7 @@ pub fn simulate_open_loop<D: Disturbance + ?Sized>(
             last = s;
         }
     }
-    Ok(out)
+    Ok((out, None))
 }
 
 fn check_state(s: &VehicleState, t: f64, pitch_limit: f64) -> Result<(), DynamicsError> {

@@ -5,6 +5,7 @@
 //! message that names the field; a run that fails at run time exits with code 1.
 
 mod optimize;
+mod scenario;
 mod simulate;
 
 use clap::{Parser, Subcommand};
