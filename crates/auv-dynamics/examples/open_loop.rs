@@ -23,7 +23,10 @@ fn main() {
     }
     let elapsed = start.elapsed();
     let s = VehicleState::from_quaternion_vector(&x, None);
-    println!("after {steps} steps ({:.2} s simulated):", steps as f64 * 0.01);
+    println!(
+        "after {steps} steps ({:.2} s simulated):",
+        steps as f64 * 0.01
+    );
     println!("  eta = {:?}", s.eta.as_slice());
     println!("  nu  = {:?}", s.nu.as_slice());
     println!(

@@ -208,7 +208,8 @@ impl Remus {
             + p.zrp * r * pp
             + c.z_pp_qq * (pp * pp + q * q)
             + tau[2];
-        let kk = hs[3] + p.kpp * pp.abs() * pp + c.k_qr * q * r + c.k_wp_ur * (w * pp - u * r) + tau[3];
+        let kk =
+            hs[3] + p.kpp * pp.abs() * pp + c.k_qr * q * r + c.k_wp_ur * (w * pp - u * r) + tau[3];
         let mm = hs[4]
             + p.mww * w.abs() * w
             + p.mqq * q.abs() * q
@@ -410,7 +411,7 @@ impl Remus {
                 + self.hydrodynamic(nu)
                 + self.control_force(input, nu[0])
                 + env.force;
-            return &self.m_s_inv * rhs + env.acceleration;
+            return self.m_s_inv * rhs + env.acceleration;
         }
         self.body_acceleration_explicit(nu, rot, input, env)
     }
@@ -429,7 +430,14 @@ impl Remus {
         let w = Vec3::new(nu[3], nu[4], nu[5]);
         let nuc = rot.transpose() * env.current;
         let nuc_dot = rot.transpose() * env.current_rate - w.cross(&nuc);
-        let nu_r = Nu::new(nu[0] - nuc.x, nu[1] - nuc.y, nu[2] - nuc.z, nu[3], nu[4], nu[5]);
+        let nu_r = Nu::new(
+            nu[0] - nuc.x,
+            nu[1] - nuc.y,
+            nu[2] - nuc.z,
+            nu[3],
+            nu[4],
+            nu[5],
+        );
         let nuc_dot6 = Nu::new(nuc_dot.x, nuc_dot.y, nuc_dot.z, 0.0, 0.0, 0.0);
         let rhs = self.restoring(&gb)
             + self.rigid_body_coriolis(nu)
@@ -437,7 +445,7 @@ impl Remus {
             + self.hydrodynamic(&nu_r)
             + self.control_force(input, nu_r[0])
             + self.m_a * nuc_dot6;
-        &self.m_s_inv * rhs + env.acceleration
+        self.m_s_inv * rhs + env.acceleration
     }
 
     /// All non-control, non-environment forces on the right-hand side at zero current:

@@ -116,8 +116,13 @@ pub fn simulate_open_loop_partial<D: Disturbance + ?Sized>(
     pitch_limit: f64,
 ) -> Result<(Vec<Sample>, Option<DynamicsError>), DynamicsError> {
     let (n, every) = timing.steps()?;
-    if !(pitch_limit.is_finite() && pitch_limit > 0.0 && pitch_limit < std::f64::consts::FRAC_PI_2) {
-        return Err(DynamicsError::invalid("pitch_limit", pitch_limit, "must be in (0, pi/2)"));
+    if !(pitch_limit.is_finite() && pitch_limit > 0.0 && pitch_limit < std::f64::consts::FRAC_PI_2)
+    {
+        return Err(DynamicsError::invalid(
+            "pitch_limit",
+            pitch_limit,
+            "must be in (0, pi/2)",
+        ));
     }
     check_state(initial, 0.0, pitch_limit)?;
     let form = QuaternionForm(model);

@@ -32,6 +32,12 @@ fn euler_form_matches_golden_derivative() {
     assert_eq!(model.params().kprop, -0.543);
     let input = model.actuators(-0.1, 0.05);
     let d = EulerForm(&model).derivative(0.0, &golden_state(), &input);
+    let worst = d
+        .iter()
+        .zip(GOLDEN.iter())
+        .map(|(g, w)| ((g - w) / w).abs())
+        .fold(0.0, f64::max);
+    eprintln!("golden derivative: worst relative difference {worst:.2e}");
     for (i, (&got, &want)) in d.iter().zip(GOLDEN.iter()).enumerate() {
         let rel = (got - want).abs() / want.abs();
         assert!(

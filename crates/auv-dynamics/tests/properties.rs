@@ -2,7 +2,7 @@
 
 use approx::assert_relative_eq;
 use auv_core::{
-    Dynamics, DormandPrince45, DormandPrinceSettings, Environment, Eta, Mat6, Nu, Rk4, Tau, Vec3,
+    DormandPrince45, DormandPrinceSettings, Dynamics, Environment, Eta, Mat6, Nu, Rk4, Tau, Vec3,
     Vec12,
 };
 use auv_dynamics::earth::{EarthFixed, input_matrix, lumped_g};
@@ -81,7 +81,10 @@ fn kinetic_energy_decays_along_a_trajectory() {
         assert!(e <= e_prev * (1.0 + 1e-12), "step {k}: {e} > {e_prev}");
         e_prev = e;
     }
-    assert!(e_prev < 0.5 * e0, "energy should decay noticeably: {e0} -> {e_prev}");
+    assert!(
+        e_prev < 0.5 * e0,
+        "energy should decay noticeably: {e0} -> {e_prev}"
+    );
 }
 
 /// RK4's global error against a tight Dormand–Prince solution shrinks ≈ 16× when h halves.
@@ -124,6 +127,7 @@ fn rk4_converges_with_order_four() {
     );
     let slope = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
         / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    eprintln!("RK4 observed order (least squares over h = 0.08 .. 0.0025 s): {slope:.3}");
     assert!((3.6..4.6).contains(&slope), "observed order {slope}");
     let e3 = err(0.01);
     assert!(e3 < 1e-5, "RK4 at 0.01 s is accurate: {e3:e}");
@@ -193,11 +197,23 @@ fn earth_fixed_form_reproduces_body_dynamics() {
     );
     for _ in 0..200 {
         let (a, b, f) = strategy.new_tree(&mut runner).unwrap().current();
-        let eta = Eta::new(a[0] * 10.0, a[1] * 10.0, a[2] * 10.0, a[3] * 3.0, a[4] * 1.3, a[5] * 3.0);
+        let eta = Eta::new(
+            a[0] * 10.0,
+            a[1] * 10.0,
+            a[2] * 10.0,
+            a[3] * 3.0,
+            a[4] * 1.3,
+            a[5] * 3.0,
+        );
         let nu = Nu::new(1.0 + b[0], b[1] * 0.5, b[2] * 0.5, b[3], b[4], b[5]);
         let tau = Tau::from_row_slice(&f);
         let rot = rotation_zyx(eta[3], eta[4], eta[5]);
-        let nu_dot = model.body_acceleration(&nu, &rot, &ControlInput::Generalized(tau), &Environment::CALM);
+        let nu_dot = model.body_acceleration(
+            &nu,
+            &rot,
+            &ControlInput::Generalized(tau),
+            &Environment::CALM,
+        );
         let j = j_matrix(&eta);
         let eta_dot = j * nu;
         let eta_ddot = j_dot(&eta, &nu) * nu + j * nu_dot;
@@ -205,11 +221,19 @@ fn earth_fixed_form_reproduces_body_dynamics() {
         let lhs = e.m_eta * eta_ddot + e.c_eta * eta_dot + e.d_eta * eta_dot + e.g_eta;
         let rhs = e.force_to_earth(&tau);
         let scale = rhs.amax().max(1.0);
-        assert!((lhs - rhs).amax() < 1e-8 * scale, "eq. (6) residual {:e}", (lhs - rhs).amax());
+        assert!(
+            (lhs - rhs).amax() < 1e-8 * scale,
+            "eq. (6) residual {:e}",
+            (lhs - rhs).amax()
+        );
         // Eq. (8): η̈ = G(ζ) + R(ζ) F_η, with the efficient G equal to the explicit one.
         let g = lumped_g(&model, &eta, &nu);
         let r = input_matrix(&model, &eta);
-        assert_relative_eq!(g + r * tau, eta_ddot, epsilon = 1e-9 * eta_ddot.amax().max(1.0));
+        assert_relative_eq!(
+            g + r * tau,
+            eta_ddot,
+            epsilon = 1e-9 * eta_ddot.amax().max(1.0)
+        );
         let m_eta_inv: Mat6 = e.m_eta.try_inverse().unwrap();
         let g_explicit = -m_eta_inv * (e.c_eta * eta_dot + e.d_eta * eta_dot + e.g_eta);
         assert_relative_eq!(g, g_explicit, epsilon = 1e-8 * g.amax().max(1.0));
@@ -239,14 +263,28 @@ fn constant_current_reaches_drift_equilibrium_without_forces() {
 fn bad_vehicle_files_name_the_field() {
     use auv_dynamics::PRESTERO_REMUS_TOML;
     let cases = [
-        (PRESTERO_REMUS_TOML.replace("mass = 30.479102956167", "mass = -1.0"), "mass"),
-        (PRESTERO_REMUS_TOML.replace("xuu = -1.62", "xuuu = -1.62"), "xuuu"),
+        (
+            PRESTERO_REMUS_TOML.replace("mass = 30.479102956167", "mass = -1.0"),
+            "mass",
+        ),
+        (
+            PRESTERO_REMUS_TOML.replace("xuu = -1.62", "xuuu = -1.62"),
+            "xuuu",
+        ),
         (PRESTERO_REMUS_TOML.replace("zg = 0.0196\n", ""), "zg"),
-        (PRESTERO_REMUS_TOML.replace("ixx = 0.177", "ixx = nan"), "ixx"),
-        (PRESTERO_REMUS_TOML.replace("kpdot = -0.0704", "kpdot = 5.0"), "positive definite"),
+        (
+            PRESTERO_REMUS_TOML.replace("ixx = 0.177", "ixx = nan"),
+            "ixx",
+        ),
+        (
+            PRESTERO_REMUS_TOML.replace("kpdot = -0.0704", "kpdot = 5.0"),
+            "positive definite",
+        ),
     ];
     for (text, field) in cases {
-        let err = RemusParams::from_toml_str(&text).and_then(Remus::new).unwrap_err();
+        let err = RemusParams::from_toml_str(&text)
+            .and_then(Remus::new)
+            .unwrap_err();
         assert!(err.to_string().contains(field), "{field}: {err}");
     }
 }
@@ -258,24 +296,49 @@ fn open_loop_stops_before_the_pitch_singularity() {
     // A large constant pitch moment flips the nose up past 90 degrees.
     let input = ControlInput::Generalized(Tau::new(0.0, 0.0, 0.0, 0.0, 40.0, 0.0));
     let s0 = VehicleState::new(Eta::zeros(), Nu::new(1.5, 0.0, 0.0, 0.0, 0.0, 0.0));
-    let timing = RunTiming { duration: 20.0, step: 0.01, output_interval: 0.1 };
+    let timing = RunTiming {
+        duration: 20.0,
+        step: 0.01,
+        output_interval: 0.1,
+    };
     let (rows, stop) = simulate_open_loop_partial(
-        &model, &auv_core::NoDisturbance, &s0, &input, &timing, auv_dynamics::sim::DEFAULT_PITCH_LIMIT,
+        &model,
+        &auv_core::NoDisturbance,
+        &s0,
+        &input,
+        &timing,
+        auv_dynamics::sim::DEFAULT_PITCH_LIMIT,
     )
     .unwrap();
     let stop = stop.expect("the run must stop");
     assert!(stop.to_string().contains("Euler"), "{stop}");
     assert!(rows.len() < 201);
-    assert!(rows.iter().all(|r| r.state.is_finite() && r.state.eta[4].abs() < 1.5708));
+    assert!(
+        rows.iter().all(|r| r.state.is_finite()
+            && r.state.eta[4].abs() < auv_dynamics::sim::DEFAULT_PITCH_LIMIT)
+    );
 }
 
 #[test]
 fn derivative_is_finite_at_golden_state_in_both_forms() {
     let model = Remus::prestero();
-    let s = VehicleState::new(Eta::new(0.0, 0.0, 0.0, 0.1, -0.2, 0.3), Nu::new(1.4, 0.1, -0.05, 0.2, -0.1, 0.15));
+    let s = VehicleState::new(
+        Eta::new(0.0, 0.0, 0.0, 0.1, -0.2, 0.3),
+        Nu::new(1.4, 0.1, -0.05, 0.2, -0.1, 0.15),
+    );
     let input = model.actuators(-0.1, 0.05);
-    assert!(EulerForm(&model).derivative(0.0, &s.to_euler_vector(), &input).iter().all(|v| v.is_finite()));
-    assert!(QuaternionForm(&model).derivative(0.0, &s.to_quaternion_vector(), &input).iter().all(|v| v.is_finite()));
+    assert!(
+        EulerForm(&model)
+            .derivative(0.0, &s.to_euler_vector(), &input)
+            .iter()
+            .all(|v| v.is_finite())
+    );
+    assert!(
+        QuaternionForm(&model)
+            .derivative(0.0, &s.to_quaternion_vector(), &input)
+            .iter()
+            .all(|v| v.is_finite())
+    );
 }
 
 proptest! {

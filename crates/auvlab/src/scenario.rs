@@ -111,11 +111,25 @@ impl ScenarioFile {
             output_interval: self.output_interval,
         };
         timing.steps().map_err(|e| format!("scenario: {e}"))?;
-        let names = ["eta[0] (x)", "eta[1] (y)", "eta[2] (z)", "eta[3] (phi)", "eta[4] (theta)", "eta[5] (psi)"];
+        let names = [
+            "eta[0] (x)",
+            "eta[1] (y)",
+            "eta[2] (z)",
+            "eta[3] (phi)",
+            "eta[4] (theta)",
+            "eta[5] (psi)",
+        ];
         for (i, v) in self.eta.iter().enumerate() {
             finite(names[i], *v)?;
         }
-        let nu_names = ["nu[0] (u)", "nu[1] (v)", "nu[2] (w)", "nu[3] (p)", "nu[4] (q)", "nu[5] (r)"];
+        let nu_names = [
+            "nu[0] (u)",
+            "nu[1] (v)",
+            "nu[2] (w)",
+            "nu[3] (p)",
+            "nu[4] (q)",
+            "nu[5] (r)",
+        ];
         for (i, v) in self.nu.iter().enumerate() {
             finite(nu_names[i], *v)?;
         }
@@ -140,9 +154,16 @@ impl ScenarioFile {
         let inp = self.input.clone().unwrap_or_default();
         let input = match inp.tau {
             Some(tau) => {
-                for (field, v) in [("input.rudder", inp.rudder), ("input.stern_plane", inp.stern_plane), ("input.thrust", inp.thrust), ("input.torque", inp.torque)] {
+                for (field, v) in [
+                    ("input.rudder", inp.rudder),
+                    ("input.stern_plane", inp.stern_plane),
+                    ("input.thrust", inp.thrust),
+                    ("input.torque", inp.torque),
+                ] {
                     if v.is_some() {
-                        return Err(format!("scenario: {field} cannot be combined with input.tau (a generalised force replaces fins and propeller)"));
+                        return Err(format!(
+                            "scenario: {field} cannot be combined with input.tau (a generalised force replaces fins and propeller)"
+                        ));
                     }
                 }
                 for (i, v) in tau.iter().enumerate() {
@@ -153,7 +174,9 @@ impl ScenarioFile {
                         delta_max: model.limits().delta_max,
                         tau_max: Tau::from_row_slice(&max),
                     };
-                    model = model.with_limits(limits).map_err(|e| format!("scenario: input.{e}"))?;
+                    model = model
+                        .with_limits(limits)
+                        .map_err(|e| format!("scenario: input.{e}"))?;
                 }
                 ControlInput::Generalized(Tau::from_row_slice(&tau))
             }
@@ -198,11 +221,17 @@ stern_plane = -0.0873
 
     #[test]
     fn issue_example_is_accepted() {
-        let s = ScenarioFile::parse(ISSUE_EXAMPLE, "example").unwrap().build(None).unwrap();
+        let s = ScenarioFile::parse(ISSUE_EXAMPLE, "example")
+            .unwrap()
+            .build(None)
+            .unwrap();
         assert_eq!(s.timing.steps().unwrap(), (2000, 10));
         match s.input {
             ControlInput::Actuators(a) => {
-                assert_eq!((a.rudder, a.stern_plane, a.thrust, a.torque), (0.1745, -0.0873, 3.86, -0.543))
+                assert_eq!(
+                    (a.rudder, a.stern_plane, a.thrust, a.torque),
+                    (0.1745, -0.0873, 3.86, -0.543)
+                )
             }
             _ => panic!("expected actuators"),
         }
@@ -210,20 +239,47 @@ stern_plane = -0.0873
 
     #[test]
     fn default_scenario_is_valid() {
-        ScenarioFile::parse(DEFAULT_SCENARIO, "default").unwrap().build(None).unwrap();
+        ScenarioFile::parse(DEFAULT_SCENARIO, "default")
+            .unwrap()
+            .build(None)
+            .unwrap();
     }
 
     #[test]
     fn errors_name_the_field() {
         let cases = [
             (ISSUE_EXAMPLE.replace("step = 0.01", "step = -0.01"), "step"),
-            (ISSUE_EXAMPLE.replace("duration = 20.0", "duration = 0.001"), "duration"),
-            (ISSUE_EXAMPLE.replace("output_interval = 0.1", "output_interval = 0.015"), "output_interval"),
-            (ISSUE_EXAMPLE.replace("rudder = 0.1745", "rudder = 0.1745\nrudr = 1"), "rudr"),
+            (
+                ISSUE_EXAMPLE.replace("duration = 20.0", "duration = 0.001"),
+                "duration",
+            ),
+            (
+                ISSUE_EXAMPLE.replace("output_interval = 0.1", "output_interval = 0.015"),
+                "output_interval",
+            ),
+            (
+                ISSUE_EXAMPLE.replace("rudder = 0.1745", "rudder = 0.1745\nrudr = 1"),
+                "rudr",
+            ),
             (ISSUE_EXAMPLE.replace("duration = 20.0\n", ""), "duration"),
-            (ISSUE_EXAMPLE.replace("eta = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]", "eta = [0.0, 0.0, 0.0, 0.0, 1.5708, 0.0]"), "theta"),
-            (ISSUE_EXAMPLE.replace("rudder = 0.1745", "rudder = 0.1\ntau = [1,0,0,0,0,0]"), "input.rudder"),
-            (ISSUE_EXAMPLE.replace("nu = [1.5, 0.0, 0.0, 0.0, 0.0, 0.0]", "nu = [1.5, 0.0, 0.0, 0.0, 0.0, nan]"), "nu[5]"),
+            (
+                ISSUE_EXAMPLE.replace(
+                    "eta = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]",
+                    "eta = [0.0, 0.0, 0.0, 0.0, 1.5708, 0.0]",
+                ),
+                "theta",
+            ),
+            (
+                ISSUE_EXAMPLE.replace("rudder = 0.1745", "rudder = 0.1\ntau = [1,0,0,0,0,0]"),
+                "input.rudder",
+            ),
+            (
+                ISSUE_EXAMPLE.replace(
+                    "nu = [1.5, 0.0, 0.0, 0.0, 0.0, 0.0]",
+                    "nu = [1.5, 0.0, 0.0, 0.0, 0.0, nan]",
+                ),
+                "nu[5]",
+            ),
         ];
         for (text, field) in cases {
             let err = ScenarioFile::parse(&text, "t").and_then(|f| f.build(None).map(|_| ()));

@@ -35,7 +35,9 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
             None,
         ),
     };
-    let scenario = file.build(base.as_deref()).map_err(InputError::from_display)?;
+    let scenario = file
+        .build(base.as_deref())
+        .map_err(InputError::from_display)?;
     let (samples, stopped) = simulate_open_loop_partial(
         &scenario.model,
         &NoDisturbance,
