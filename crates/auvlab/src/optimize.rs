@@ -78,19 +78,13 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<()> {
         threads: args.threads,
         evaluation: Evaluation::Sequential,
     };
-    let report = run_study(&problem, problem.name(), algorithm.name(), params, &config)
-        .map_err(input)?;
+    let report =
+        run_study(&problem, problem.name(), algorithm.name(), params, &config).map_err(input)?;
     let s = &report.summary;
     let evals = report.runs.first().map_or(0, |r| r.evaluations);
     println!(
         "{} on {} (D = {}, N = {}, {} evaluations/run, {} runs, seed {})",
-        report.algorithm,
-        report.function,
-        report.dim,
-        args.pop,
-        evals,
-        args.runs,
-        args.seed
+        report.algorithm, report.function, report.dim, args.pop, evals, args.runs, args.seed
     );
     println!("  mean   {:.6e}", s.mean);
     println!("  median {:.6e}", s.median);
@@ -113,12 +107,16 @@ fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> anyhow::Result<()> 
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let name = path
-        .file_name()
-        .ok_or_else(|| crate::InputError::from_display(format!("--out: `{}` is not a file path", path.display())))?;
-    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
-    let mut f = std::fs::File::create(&tmp)
-        .with_context(|| format!("cannot create {}", tmp.display()))?;
+    let name = path.file_name().ok_or_else(|| {
+        crate::InputError::from_display(format!("--out: `{}` is not a file path", path.display()))
+    })?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let mut f =
+        std::fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
     f.write_all(bytes)
         .and_then(|_| f.sync_all())
         .with_context(|| format!("cannot write {}", tmp.display()))?;

@@ -16,11 +16,18 @@
 //! # or, instead of fins and propeller, a generalised body force:
 //! # tau = [X, Y, Z, K, M, N]
 //! # tau_max = [..6]          # optional per-axis saturation of tau (default: none)
+//!
+//! [disturbances]             # optional; default: none act
+//! preset = "paper"           # none | calm | paper | rough
+//! seed = 7                   # the run seed (default 0)
+//! [disturbances.waves]       # optional overrides of the preset (docs/disturbances.md)
+//! hs = 0.8
 //! ```
 
 use auv_core::Tau;
 use auv_dynamics::sim::RunTiming;
 use auv_dynamics::{ActuatorCommand, ControlInput, InputLimits, Remus, RemusParams, VehicleState};
+use disturbances::DisturbanceConfig;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -47,6 +54,9 @@ pub struct ScenarioFile {
     /// Constant input.
     #[serde(default)]
     pub input: Option<InputSection>,
+    /// Disturbances (`[disturbances]`; default: none).
+    #[serde(default)]
+    pub disturbances: Option<DisturbanceConfig>,
 }
 
 /// The `[input]` table.
@@ -80,6 +90,8 @@ pub struct Scenario {
     pub model: Remus,
     /// The constant input.
     pub input: ControlInput,
+    /// The disturbance configuration (preset `none` when the file has none).
+    pub disturbances: DisturbanceConfig,
 }
 
 fn finite(field: &str, v: f64) -> Result<f64, String> {
@@ -199,6 +211,7 @@ impl ScenarioFile {
             initial: VehicleState::new(self.eta.into(), self.nu.into()),
             model,
             input,
+            disturbances: self.disturbances.clone().unwrap_or_default(),
         })
     }
 }
@@ -235,6 +248,26 @@ stern_plane = -0.0873
             }
             _ => panic!("expected actuators"),
         }
+    }
+
+    #[test]
+    fn disturbance_section_is_read_and_checked() {
+        let text = format!(
+            "{ISSUE_EXAMPLE}\n[disturbances]\npreset = \"paper\"\nseed = 3\n[disturbances.waves]\nhs = 0.8\n"
+        );
+        let s = ScenarioFile::parse(&text, "t")
+            .unwrap()
+            .build(None)
+            .unwrap();
+        assert_eq!(s.disturbances.seed, 3);
+        assert!(s.disturbances.resolve().is_ok());
+        let bad = text.replace("hs = 0.8", "hs = -0.8");
+        let s = ScenarioFile::parse(&bad, "t").unwrap().build(None).unwrap();
+        let err = s.disturbances.resolve().unwrap_err().to_string();
+        assert!(err.contains("hs"), "{err}");
+        let unknown = text.replace("hs = 0.8", "height = 0.8");
+        let err = ScenarioFile::parse(&unknown, "t").unwrap_err();
+        assert!(err.contains("height"), "{err}");
     }
 
     #[test]

@@ -3,8 +3,11 @@
 use crate::InputError;
 use crate::scenario::{DEFAULT_SCENARIO, ScenarioFile};
 use anyhow::Context;
-use auv_core::NoDisturbance;
+use auv_core::VehicleSnapshot;
+use auv_dynamics::kinematics::rotation_zyx;
 use auv_dynamics::sim::{DEFAULT_PITCH_LIMIT, Sample, simulate_open_loop_partial};
+use auv_dynamics::{Remus, VehicleState};
+use disturbances::{DisturbanceConfig, DisturbanceSet, Preset};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -17,6 +20,17 @@ pub struct SimulateArgs {
     /// Output CSV (header t,x,y,z,phi,theta,psi,u,v,w,p,q,r; SI units, radians). Default: stdout.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    /// Disturbance preset (none, calm, paper, rough); overrides the scenario's
+    /// `[disturbances] preset` and keeps its sub-table overrides. Default: the scenario's, or none.
+    #[arg(long, value_name = "PRESET")]
+    pub disturbances: Option<Preset>,
+    /// Disturbance seed; overrides the scenario's `[disturbances] seed`.
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+    /// Append the disturbance at each row as columns: dist_x..dist_n (body force, N and N m),
+    /// dist_du..dist_dr (lumped acceleration d_i), current_n, current_e, current_d (NED, m/s).
+    #[arg(long)]
+    pub disturbance_columns: bool,
 }
 
 /// Header of the output CSV.
@@ -38,20 +52,37 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let scenario = file
         .build(base.as_deref())
         .map_err(InputError::from_display)?;
+    let config = effective_disturbances(&scenario.disturbances, args.disturbances, args.seed);
+    let spec = config.resolve().map_err(InputError::from_display)?;
+    let run = spec
+        .realise(scenario.model.params(), scenario.timing.duration)
+        .map_err(InputError::from_display)?;
+    // The plant carries the run's parametric uncertainty (identical to the nominal model
+    // when uncertainty is off); it keeps the scenario's input limits.
+    let plant = Remus::new(run.plant.clone())
+        .and_then(|m| m.with_limits(*scenario.model.limits()))
+        .map_err(InputError::from_display)?;
     let (samples, stopped) = simulate_open_loop_partial(
-        &scenario.model,
-        &NoDisturbance,
+        &plant,
+        &run.disturbance,
         &scenario.initial,
         &scenario.input,
         &scenario.timing,
         DEFAULT_PITCH_LIMIT,
     )
     .map_err(InputError::from_display)?;
-    let mut text = String::with_capacity(samples.len() * 200);
+    let extra = args.disturbance_columns.then_some(&run.disturbance);
+    let mut text = String::with_capacity(samples.len() * 400);
     text.push_str(CSV_HEADER);
+    if extra.is_some() {
+        for c in DisturbanceSet::COLUMNS {
+            text.push(',');
+            text.push_str(c);
+        }
+    }
     text.push('\n');
     for s in &samples {
-        write_row(&mut text, s);
+        write_row(&mut text, s, extra);
     }
     match &args.out {
         None => {
@@ -81,11 +112,42 @@ pub fn fmt_f64(v: f64) -> String {
     }
 }
 
-fn write_row(out: &mut String, s: &Sample) {
+/// The scenario's disturbance configuration with the command line's preset and seed on top.
+fn effective_disturbances(
+    file: &DisturbanceConfig,
+    preset: Option<Preset>,
+    seed: Option<u64>,
+) -> DisturbanceConfig {
+    let mut c = file.clone();
+    if let Some(p) = preset {
+        c.preset = p;
+    }
+    if let Some(s) = seed {
+        c.seed = s;
+    }
+    c
+}
+
+/// The kinematic snapshot of a state, for evaluating the disturbance at an output row.
+fn snapshot(s: &VehicleState) -> VehicleSnapshot {
+    VehicleSnapshot {
+        position: s.eta.fixed_rows::<3>(0).into_owned(),
+        rotation: rotation_zyx(s.eta[3], s.eta[4], s.eta[5]),
+        nu: s.nu,
+    }
+}
+
+fn write_row(out: &mut String, s: &Sample, disturbance: Option<&DisturbanceSet>) {
     out.push_str(&fmt_f64((s.t * 1e9).round() / 1e9));
     for v in s.state.eta.iter().chain(s.state.nu.iter()) {
         out.push(',');
         out.push_str(&fmt_f64(*v));
+    }
+    if let Some(d) = disturbance {
+        for v in d.columns(s.t, &snapshot(&s.state)) {
+            out.push(',');
+            out.push_str(&fmt_f64(v));
+        }
     }
     out.push('\n');
 }

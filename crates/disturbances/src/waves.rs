@@ -1,0 +1,413 @@
+//! First-order wave loads of the paper's eq. (4)–(5) from a sampled sea spectrum.
+//!
+//! Sea state (Fossen 2011, §8.2.1; spec §4.2): the two-parameter Pierson–Moskowitz
+//! (Bretschneider / ITTC) spectrum
+//!
+//! ```text
+//! S_PM(ω) = (5/16) H_s² ω_p⁴ ω⁻⁵ exp(−1.25 (ω_p/ω)⁴),     ω_p = 2π/T_p,   ∫S_PM dω = H_s²/16
+//! S_J(ω)  = (1 − 0.287 ln γ) S_PM(ω) γ^{exp(−(ω−ω_p)²/(2σ²ω_p²))},  σ = 0.07 (ω ≤ ω_p), 0.09
+//! ```
+//!
+//! (JONSWAP with the Goda normalisation, so that its variance is ≈ H_s²/16 too). M
+//! components are taken on the fixed band [f_lo ω_p, f_hi ω_p] in equal bins Δω, ω_i = bin
+//! centre + a uniform jitter of ±`jitter`·Δω (no exact periodicity), amplitude
+//! A_i = √(2 ∫_bin S dω) (≈ √(2 S(ω_i) Δω), but exact in variance), deep-water dispersion k_i = ω_i²/g = 2π/λ_i, phase φ_i ~ U[0, 2π)
+//! from the seed.
+//!
+//! Loads, body frame (the paper's eq. 4, with B, L, T the vehicle's breadth, length and
+//! draft; for REMUS B = T = diameter, L = length; spec B9):
+//!
+//! ```text
+//! X_w = ρ g B L T cos χ_e Σ σ_i,     Y_w = −ρ g B L T sin χ_e Σ σ_i,     Z_w = K_w = M_w = 0,
+//! N_w = (1/24) ρ g B L (L² − B²) sin 2χ_e Σ σ_i²                     (as printed: squares)
+//! σ_i = A_i k_i sin ϑ_i  [· e^{−k_i z} with depth attenuation]      (the paper's eq. 5)
+//! ```
+//!
+//! χ_e = β_w − ψ is the encounter angle (β_w the direction the waves travel toward, ψ the
+//! vehicle's heading). The phase is, by default ([`WavePhase::Position`]),
+//! ϑ_i = ω_i t − k_i (x cos β_w + y sin β_w) + φ_i: for a vehicle at constant velocity this
+//! is exactly the paper's ω_e,i t + φ_i with the encounter frequency
+//! ω_e,i = ω_i − k_i U cos χ_e, but it stays correct when speed and heading change.
+//! [`WavePhase::Encounter`] uses the literal ω_e,i t with a fixed speed U₀ and heading ψ₀.
+//!
+//! The wave elevation whose along-wave slope ∂ζ_i/∂ξ is σ_i is
+//! ζ(t, ξ) = Σ A_i cos ϑ_i; its variance is Σ A_i²/2 ≈ ∫ S dω = H_s²/16.
+
+// Lane-wise index loops are deliberate: they are what the vectoriser packs.
+#![allow(clippy::needless_range_loop)]
+
+use crate::DisturbanceError;
+use crate::error::check;
+use crate::fastmath;
+use auv_core::{Disturbance, Environment, Tau, VehicleSnapshot};
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+
+/// Largest accepted number of wave components.
+pub const MAX_COMPONENTS: usize = 10_000;
+
+/// Sea spectrum family.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Spectrum {
+    /// Two-parameter Pierson–Moskowitz (Bretschneider/ITTC), fully developed sea.
+    #[serde(rename = "pm", alias = "pierson-moskowitz")]
+    PiersonMoskowitz,
+    /// JONSWAP (fetch-limited, peak enhancement γ).
+    Jonswap,
+}
+
+/// How the component phases advance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WavePhase {
+    /// ϑ_i = ω_i t − k_i (x cos β_w + y sin β_w) + φ_i (exact for any motion).
+    Position,
+    /// ϑ_i = ω_e,i t + φ_i, ω_e,i = |ω_i − ω_i² U₀ cos(β_w − ψ₀)/g| (the paper, literally).
+    Encounter,
+}
+
+/// Spectral density S(ω) (m²·s) of `spectrum` for significant height `hs` (m), peak period
+/// `tp` (s) and JONSWAP peak enhancement `gamma` (ignored for PM); 0 for ω ≤ 0.
+pub fn spectral_density(spectrum: Spectrum, hs: f64, tp: f64, gamma: f64, omega: f64) -> f64 {
+    if omega <= 0.0 {
+        return 0.0;
+    }
+    let wp = TAU / tp;
+    let ratio4 = (wp / omega).powi(4);
+    let pm = 5.0 / 16.0 * hs * hs * wp.powi(4) / omega.powi(5) * (-1.25 * ratio4).exp();
+    match spectrum {
+        Spectrum::PiersonMoskowitz => pm,
+        Spectrum::Jonswap => {
+            let sigma = if omega <= wp { 0.07 } else { 0.09 };
+            let r = (-(omega - wp).powi(2) / (2.0 * sigma * sigma * wp * wp)).exp();
+            (1.0 - 0.287 * gamma.ln()) * pm * gamma.powf(r)
+        }
+    }
+}
+
+/// Parameters of the wave model (validated by [`WaveSpec::validate`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WaveSpec {
+    /// Whether the waves act.
+    pub enabled: bool,
+    /// Significant wave height H_s (m, ≥ 0; 0 gives no waves).
+    pub hs: f64,
+    /// Peak period T_p (s, > 0).
+    pub tp: f64,
+    /// Spectrum family.
+    pub spectrum: Spectrum,
+    /// JONSWAP peak enhancement γ (in [1, 7]; 3.3 is the JONSWAP mean).
+    pub gamma: f64,
+    /// Number of components M (≥ 1).
+    pub components: usize,
+    /// Lower band edge as a multiple of ω_p (> 0).
+    pub band_low: f64,
+    /// Upper band edge as a multiple of ω_p (> band_low).
+    pub band_high: f64,
+    /// Frequency jitter as a fraction of Δω (in [0, 0.5)).
+    pub jitter: f64,
+    /// Direction the waves travel toward, β_w (rad, NED).
+    pub direction: f64,
+    /// Multiply each slope by e^{−k_i z} at depth z (a submerged body sees decayed waves).
+    pub depth_attenuation: bool,
+    /// Phase model.
+    pub phase: WavePhase,
+    /// U₀ of [`WavePhase::Encounter`] (m/s).
+    pub encounter_speed: f64,
+    /// ψ₀ of [`WavePhase::Encounter`] (rad).
+    pub encounter_heading: f64,
+    /// Gain on the loads (≥ 0; 1 = eq. 4 as is), for robustness sweeps.
+    pub gain: f64,
+}
+
+impl WaveSpec {
+    /// Checks every value; `prefix` is the TOML path of the table.
+    pub fn validate(&self, prefix: &str) -> Result<(), DisturbanceError> {
+        check::non_negative(prefix, "hs", self.hs)?;
+        check::positive(prefix, "tp", self.tp)?;
+        check::within(prefix, "gamma", self.gamma, 1.0, 7.0)?;
+        if self.components == 0 || self.components > MAX_COMPONENTS {
+            return Err(DisturbanceError::invalid(
+                format!("{prefix}.components"),
+                self.components as f64,
+                format!("in [1, {MAX_COMPONENTS}]"),
+            ));
+        }
+        check::positive(prefix, "band_low", self.band_low)?;
+        check::positive(prefix, "band_high", self.band_high)?;
+        check::ordered(
+            prefix,
+            "band_low",
+            self.band_low,
+            "band_high",
+            self.band_high,
+            true,
+        )?;
+        check::within_open(prefix, "jitter", self.jitter, 0.0, 0.5)?;
+        check::finite(prefix, "direction", self.direction)?;
+        check::non_negative(prefix, "encounter_speed", self.encounter_speed)?;
+        check::finite(prefix, "encounter_heading", self.encounter_heading)?;
+        check::non_negative(prefix, "gain", self.gain)?;
+        Ok(())
+    }
+
+    /// Peak frequency ω_p = 2π/T_p (rad/s).
+    pub fn peak_frequency(&self) -> f64 {
+        TAU / self.tp
+    }
+
+    /// ∫ S dω over one bin [a, b] (composite Simpson, 32 intervals): the variance the
+    /// component carries. Using the bin's integral rather than S(ω_i) Δω makes Σ A_i²/2
+    /// equal the spectrum's area on the band whatever the jitter, so the sampled sea keeps
+    /// its H_s (up to the band truncation) even with few components on a peaked spectrum.
+    pub fn bin_energy(&self, a: f64, b: f64) -> f64 {
+        const N: usize = 32;
+        let h = (b - a) / N as f64;
+        let s = |w: f64| spectral_density(self.spectrum, self.hs, self.tp, self.gamma, w);
+        let mut sum = s(a) + s(b);
+        for j in 1..N {
+            sum += s(a + j as f64 * h) * if j % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        sum * h / 3.0
+    }
+
+    /// Draws the components from `rng` (the waves' own stream) and precomputes the load
+    /// factors for a body of breadth `b`, length `l`, draft `draft` in water of density `rho`
+    /// under gravity `g`. The spec must be valid.
+    pub fn realise<R: Rng>(
+        &self,
+        b: f64,
+        l: f64,
+        draft: f64,
+        rho: f64,
+        g: f64,
+        rng: &mut R,
+    ) -> Waves {
+        let m = self.components;
+        let wp = self.peak_frequency();
+        let (lo, hi) = (self.band_low * wp, self.band_high * wp);
+        let dw = (hi - lo) / m as f64;
+        let padded = m.div_ceil(LANES) * LANES;
+        let mut omega = vec![0.0; padded];
+        let mut k = vec![0.0; padded];
+        let mut amp = vec![0.0; padded];
+        let mut phase = vec![0.0; padded];
+        for i in 0..m {
+            // Jitter then phase, component by component: the order is part of the realisation.
+            let u: f64 = rng.random();
+            let w = lo + (i as f64 + 0.5) * dw + (2.0 * u - 1.0) * self.jitter * dw;
+            omega[i] = w;
+            k[i] = w * w / g;
+            let bin = lo + i as f64 * dw;
+            amp[i] = (2.0 * self.bin_energy(bin, bin + dw)).sqrt();
+            phase[i] = rng.random::<f64>() * TAU;
+        }
+        let (sb, cb) = self.direction.sin_cos();
+        // Per-lane constants of ϑ_i = w_i t − kx_i ξ + φ_i.
+        let (w_t, k_x): (Vec<f64>, Vec<f64>) = match self.phase {
+            WavePhase::Position => (omega.clone(), k.clone()),
+            WavePhase::Encounter => {
+                let chi0 = self.direction - self.encounter_heading;
+                let we = omega
+                    .iter()
+                    .map(|&w| (w - w * w * self.encounter_speed * chi0.cos() / g).abs())
+                    .collect();
+                (we, vec![0.0; padded])
+            }
+        };
+        let slope_amp: Vec<f64> = amp.iter().zip(&k).map(|(a, k)| a * k).collect();
+        let mut lanes = Vec::with_capacity(padded / LANES);
+        for c in 0..padded / LANES {
+            let r = c * LANES..(c + 1) * LANES;
+            lanes.push(Lane {
+                w: w_t[r.clone()].try_into().expect("lane width"),
+                kx: k_x[r.clone()].try_into().expect("lane width"),
+                k: k[r.clone()].try_into().expect("lane width"),
+                phase: phase[r.clone()].try_into().expect("lane width"),
+                slope_amp: slope_amp[r].try_into().expect("lane width"),
+            });
+        }
+        Waves {
+            components: m,
+            omega: omega[..m].to_vec(),
+            k: k[..m].to_vec(),
+            amp: amp[..m].to_vec(),
+            phase: phase[..m].to_vec(),
+            dw,
+            lanes,
+            cos_dir: cb,
+            sin_dir: sb,
+            force_xy: self.gain * rho * g * b * l * draft,
+            force_n: self.gain * rho * g * b * l * (l * l - b * b) / 24.0,
+            depth_attenuation: self.depth_attenuation,
+        }
+    }
+}
+
+const LANES: usize = 4;
+
+/// Four components' constants, laid out for straight-line evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Lane {
+    w: [f64; LANES],
+    kx: [f64; LANES],
+    k: [f64; LANES],
+    phase: [f64; LANES],
+    slope_amp: [f64; LANES],
+}
+
+impl Lane {
+    /// ϑ_j = w_j t − kx_j ξ + φ_j.
+    #[inline(always)]
+    fn args(&self, t: f64, xi: f64) -> [f64; LANES] {
+        let mut a = [0.0; LANES];
+        for j in 0..LANES {
+            a[j] = self.w[j] * t - self.kx[j] * xi + self.phase[j];
+        }
+        a
+    }
+}
+
+/// A realised wave field and its load model (eq. 4–5), a function of (t, position, heading).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Waves {
+    components: usize,
+    omega: Vec<f64>,
+    k: Vec<f64>,
+    amp: Vec<f64>,
+    phase: Vec<f64>,
+    dw: f64,
+    lanes: Vec<Lane>,
+    cos_dir: f64,
+    sin_dir: f64,
+    force_xy: f64,
+    force_n: f64,
+    depth_attenuation: bool,
+}
+
+impl Waves {
+    /// Number of components M.
+    pub fn len(&self) -> usize {
+        self.components
+    }
+
+    /// `true` if there are no components (never, for a validated spec).
+    pub fn is_empty(&self) -> bool {
+        self.components == 0
+    }
+
+    /// Component frequencies ω_i (rad/s).
+    pub fn frequencies(&self) -> &[f64] {
+        &self.omega
+    }
+
+    /// Wave numbers k_i = ω_i²/g = 2π/λ_i (rad/m).
+    pub fn wavenumbers(&self) -> &[f64] {
+        &self.k
+    }
+
+    /// Amplitudes A_i = √(2 ∫_bin S dω) (m).
+    pub fn amplitudes(&self) -> &[f64] {
+        &self.amp
+    }
+
+    /// Random phases φ_i (rad).
+    pub fn phases(&self) -> &[f64] {
+        &self.phase
+    }
+
+    /// Bin width Δω (rad/s).
+    pub fn bin_width(&self) -> f64 {
+        self.dw
+    }
+
+    /// Surface elevation ζ(t, x, y) = Σ A_i cos(ω_i t − k_i ξ + φ_i), ξ = x cos β_w + y sin β_w
+    /// (m, positive up), the field whose slopes drive eq. (5).
+    pub fn elevation(&self, t: f64, x: f64, y: f64) -> f64 {
+        let xi = x * self.cos_dir + y * self.sin_dir;
+        (0..self.components)
+            .map(|i| self.amp[i] * (self.omega[i] * t - self.k[i] * xi + self.phase[i]).cos())
+            .sum()
+    }
+
+    /// The sums Σσ_i and Σσ_i² of eq. (4) at time t for a body at NED (x, y, depth z).
+    #[inline(always)]
+    fn slope_sums(&self, t: f64, x: f64, y: f64, z: f64) -> (f64, f64) {
+        let xi = x * self.cos_dir + y * self.sin_dir;
+        let mut s1 = [0.0; LANES];
+        let mut s2 = [0.0; LANES];
+        if self.depth_attenuation {
+            let depth = z.max(0.0);
+            for lane in &self.lanes {
+                let sn = fastmath::sin4(lane.args(t, xi));
+                let mut e = [0.0; LANES];
+                for j in 0..LANES {
+                    e[j] = fastmath::exp_neg(-lane.k[j] * depth);
+                }
+                for j in 0..LANES {
+                    let s = lane.slope_amp[j] * sn[j] * e[j];
+                    s1[j] += s;
+                    s2[j] += s * s;
+                }
+            }
+        } else {
+            for lane in &self.lanes {
+                let sn = fastmath::sin4(lane.args(t, xi));
+                for j in 0..LANES {
+                    let s = lane.slope_amp[j] * sn[j];
+                    s1[j] += s;
+                    s2[j] += s * s;
+                }
+            }
+        }
+        (s1.iter().sum(), s2.iter().sum())
+    }
+
+    /// Wave slope Σσ_i (rad) felt by the vehicle (eq. 5, with attenuation if enabled).
+    pub fn slope(&self, t: f64, vehicle: &VehicleSnapshot) -> f64 {
+        let p = &vehicle.position;
+        self.slope_sums(t, p.x, p.y, p.z).0
+    }
+
+    /// The body-frame load [X_w, Y_w, 0, 0, 0, N_w] of eq. (4).
+    #[inline(always)]
+    pub fn force(&self, t: f64, vehicle: &VehicleSnapshot) -> Tau {
+        let p = &vehicle.position;
+        let (s1, s2) = self.slope_sums(t, p.x, p.y, p.z);
+        // Heading from R: (R₀₀, R₁₀) = cos θ (cos ψ, sin ψ); straight up or down (cos θ = 0)
+        // the heading is undefined and ψ = 0 is used.
+        let r = &vehicle.rotation;
+        let (c, s) = (r[(0, 0)], r[(1, 0)]);
+        let h2 = c * c + s * s;
+        let (cpsi, spsi) = if h2 > 1e-24 {
+            let inv = 1.0 / h2.sqrt();
+            (c * inv, s * inv)
+        } else {
+            (1.0, 0.0)
+        };
+        // χ_e = β_w − ψ.
+        let cchi = self.cos_dir * cpsi + self.sin_dir * spsi;
+        let schi = self.sin_dir * cpsi - self.cos_dir * spsi;
+        Tau::new(
+            self.force_xy * cchi * s1,
+            -self.force_xy * schi * s1,
+            0.0,
+            0.0,
+            0.0,
+            self.force_n * 2.0 * schi * cchi * s2,
+        )
+    }
+}
+
+impl Disturbance for Waves {
+    #[inline(always)]
+    fn environment(&self, t: f64, vehicle: &VehicleSnapshot) -> Environment {
+        Environment {
+            force: self.force(t, vehicle),
+            ..Environment::CALM
+        }
+    }
+}
