@@ -6,14 +6,18 @@
 //! * [`Dynamics`]: a continuous-time model `ẋ = f(t, x, u)` over a [`StateVector`];
 //! * [`integrate`]: the fixed-step classical RK4 used by every simulation (input held over the
 //!   step) and an adaptive Dormand–Prince 5(4) used by tests as an accuracy oracle;
+//! * [`ControlInput`] (actuators or a generalised force) and the control vocabulary
+//!   ([`Controller`], [`Reference`], [`Measurement`]) that every controller shares;
 //! * [`Environment`] and [`Disturbance`]: what the ocean does to the vehicle (an external
 //!   body-frame force and an ocean current), so disturbance models plug into a vehicle model
 //!   without the model knowing about them ([`Disturbed`]).
 //!
 //! This crate has no I/O and depends on nothing in the workspace.
 
+pub mod control;
 pub mod environment;
 pub mod error;
+pub mod input;
 pub mod integrate;
 pub mod state;
 pub mod types;
@@ -21,7 +25,11 @@ pub mod types;
 pub use environment::{
     Disturbance, Disturbed, Environment, NoDisturbance, VehicleDynamics, VehicleSnapshot,
 };
+pub use control::{
+    ControlOutput, Controller, Measurement, Reference, ReferencePoint, tracking_error, wrap_angle,
+};
 pub use error::CoreError;
+pub use input::{ActuatorCommand, ControlInput, InputLimits};
 pub use integrate::{DormandPrince45, DormandPrinceSettings, Rk4};
 pub use state::StateVector;
 pub use types::*;

@@ -12,7 +12,7 @@
 //! 1e-6 over 20 s (see the tests).
 
 use crate::Remus;
-use crate::input::ControlInput;
+use auv_core::ControlInput;
 use crate::kinematics::{
     euler_from_rotation, euler_rate_matrix, quaternion_from_euler, quaternion_rate,
     rotation_from_quaternion, rotation_zyx, unwrap_near,

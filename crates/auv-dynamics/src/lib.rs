@@ -27,7 +27,6 @@
 pub mod earth;
 mod error;
 pub mod forms;
-pub mod input;
 pub mod kinematics;
 mod model;
 mod params;
@@ -35,6 +34,6 @@ pub mod sim;
 
 pub use error::DynamicsError;
 pub use forms::{EulerForm, QuaternionForm, VehicleState};
-pub use input::{ActuatorCommand, ControlInput, InputLimits};
+pub use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 pub use model::Remus;
 pub use params::{PRESTERO_REMUS_TOML, RemusParams};

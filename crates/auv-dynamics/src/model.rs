@@ -1,6 +1,6 @@
 //! The REMUS model: constant mass matrix (eq. A.1) and the force sums ΣX…ΣN.
 
-use crate::input::{ActuatorCommand, ControlInput, InputLimits};
+use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 use crate::kinematics::skew;
 use crate::{DynamicsError, RemusParams};
 use auv_core::{Environment, Mat3, Mat6, Nu, Tau, Vec3};

@@ -2,7 +2,7 @@
 //! checks that stop a run before it writes a non-finite or singular row.
 
 use crate::forms::{QuaternionForm, Vec13, VehicleState};
-use crate::input::ControlInput;
+use auv_core::ControlInput;
 use crate::{DynamicsError, Remus};
 use auv_core::{Disturbance, Disturbed, Rk4};
 

@@ -7,6 +7,7 @@
 mod optimize;
 mod scenario;
 mod simulate;
+mod track;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -23,6 +24,8 @@ struct Cli {
 enum Command {
     /// Run the vehicle model open loop from a scenario file (or the embedded default).
     Simulate(simulate::SimulateArgs),
+    /// Track a reference trajectory in closed loop and report the paper's cost (eq. 58).
+    Track(track::TrackArgs),
     /// Run a metaheuristic on a benchmark function, several seeded runs, and summarise.
     Optimize(optimize::OptimizeArgs),
 }
@@ -44,6 +47,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(args),
         Command::Optimize(args) => optimize::run(args),
+        Command::Track(args) => track::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,6 @@
 //! Inputs to the vehicle: actuators, or a generalised 6-DOF force, through one type.
 
-use auv_core::Tau;
+use crate::Tau;
 
 /// Fin and propeller commands (Prestero's actuators).
 ///

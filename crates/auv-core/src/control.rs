@@ -1,0 +1,116 @@
+//! The control vocabulary shared by every controller: references, measurements, and the
+//! [`Controller`] trait.
+//!
+//! A closed loop calls [`Controller::control`] once per control step with the measured state
+//! and the reference; the returned input is held over the step (zero-order hold). The
+//! controller owns its internal state (adaptive weights, integrators) and [`Controller::reset`]
+//! returns it to its initial value.
+
+use crate::{ControlInput, Eta, Nu};
+
+/// The reference at one instant: pose η_d and its first two time derivatives (earth frame,
+/// angles continuous, i.e. not wrapped).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferencePoint {
+    /// η_d = [x, y, z, φ, θ, ψ] (m, rad).
+    pub eta: Eta,
+    /// η̇_d.
+    pub eta_dot: Eta,
+    /// η̈_d.
+    pub eta_ddot: Eta,
+}
+
+/// A reference trajectory with analytic derivatives.
+pub trait Reference: Send + Sync {
+    /// The reference at time `t` (s). Defined for every t ≥ 0 (held or extrapolated past
+    /// the nominal duration, as the implementation documents).
+    fn at(&self, t: f64) -> ReferencePoint;
+    /// Nominal duration (s) of the manoeuvre.
+    fn duration(&self) -> f64;
+    /// A short name, for reports.
+    fn name(&self) -> &str;
+}
+
+impl<R: Reference + ?Sized> Reference for &R {
+    fn at(&self, t: f64) -> ReferencePoint {
+        (**self).at(t)
+    }
+    fn duration(&self) -> f64 {
+        (**self).duration()
+    }
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+}
+
+/// What a controller measures: the full state (the paper assumes exact state feedback).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// η = [x, y, z, φ, θ, ψ], angles continuous.
+    pub eta: Eta,
+    /// ν = [u, v, w, p, q, r].
+    pub nu: Nu,
+}
+
+/// One control step's output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlOutput {
+    /// The input to hold over the step (after the controller's own saturation).
+    pub input: ControlInput,
+    /// `true` when the controller had to saturate this step.
+    pub saturated: bool,
+}
+
+/// A feedback controller for the 6-DOF vehicle.
+pub trait Controller: Send {
+    /// A short name, for reports (`ans`, `qpso-mpc`, …).
+    fn name(&self) -> &str;
+    /// The control period (s) the controller was built for.
+    fn period(&self) -> f64;
+    /// Returns every internal state (weights, integrators, filters) to its initial value.
+    fn reset(&mut self);
+    /// One control step at time `t`.
+    fn control(
+        &mut self,
+        t: f64,
+        measured: &Measurement,
+        reference: &dyn Reference,
+    ) -> ControlOutput;
+}
+
+/// Wraps an angle to (−π, π].
+#[inline]
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let r = (a + PI).rem_euclid(TAU) - PI;
+    if r == -PI { PI } else { r }
+}
+
+/// Tracking error e = η_d − η with the three angle errors wrapped to (−π, π] (the paper's
+/// sign convention, controllers spec §0).
+#[inline]
+pub fn tracking_error(reference: &Eta, measured: &Eta) -> Eta {
+    let mut e = reference - measured;
+    for i in 3..6 {
+        e[i] = wrap_angle(e[i]);
+    }
+    e
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_and_error() {
+        assert!((wrap_angle(6.2) - (6.2 - std::f64::consts::TAU)).abs() < 1e-15);
+        assert_eq!(wrap_angle(std::f64::consts::PI), std::f64::consts::PI);
+        assert_eq!(wrap_angle(-std::f64::consts::PI), std::f64::consts::PI);
+        let e = tracking_error(
+            &Eta::new(1.0, 0.0, 0.0, 3.1, 0.0, 0.0),
+            &Eta::new(0.5, 0.0, 0.0, -3.1, 0.0, 0.0),
+        );
+        assert!((e[0] - 0.5).abs() < 1e-15);
+        assert!((e[3] - (6.2 - std::f64::consts::TAU)).abs() < 1e-12, "{}", e[3]);
+    }
+}

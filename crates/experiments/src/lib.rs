@@ -1,0 +1,1 @@
+//! Closed loops and studies (being built).

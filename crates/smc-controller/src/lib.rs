@@ -1,0 +1,1 @@
+//! The ANS controller (being built).
