@@ -1,1 +1,26 @@
-//! The ANS controller (being built).
+//! # smc-controller
+//!
+//! The adaptive neural sliding-mode (ANS) controller of Hasan & Abbas (the paper's eqs. 9–20),
+//! in the coherent reading of `docs/controllers.md`:
+//!
+//! ```text
+//! s_j = ė_j + c_j e_j                                   (eq. 9, F̂ ≡ 0)
+//! f̂_j = Ŵ_jᵀ h(x_j)                                     (eqs. 11–12, one lumped network)
+//! Q_j = −k₁ⱼ N₁(s_j) + β_j,   β̇_j = −k₂ⱼ N₂(s_j)          (eqs. 13–14, 19–20)
+//! k₁ⱼ, k₂ⱼ from A_j, H_j, K_j, B_j                        (eqs. 17–18)
+//! τ = Jᵀ M_η (η̈_d + C ė − f̂ − Q) = M₀ J⁻¹ (η̈_d + C ė − f̂ − Q)   (eq. 10)
+//! Ŵ̇_j = −γ_j (s_j h + σ Ŵ_j), ‖Ŵ_j‖ ≤ W_max               (adaptation, controllers spec §1.4)
+//! ```
+//!
+//! with direction-preserving saturation of τ and conditional integration (β and Ŵ frozen
+//! on saturated steps). [`AnsParams`] is the bounded tunable vector the optimisers search.
+
+mod ans;
+mod error;
+pub mod gains;
+pub mod params;
+
+pub use ans::{AnsController, AnsDiagnostics, AnsSettings, RbfInputs, RobustTerm};
+pub use error::AnsError;
+pub use gains::{GainFormula, StGains, n1, n2, st_gains};
+pub use params::{AnsParams, DofParams, N_PARAMS};

@@ -1,0 +1,426 @@
+//! The ANS controller: one control step in the normative order of controllers spec §1.7.
+
+use crate::gains::{GainFormula, N2_COEFFICIENT_PROOF, StGains, n1, n2, st_gains};
+use crate::{AnsError, AnsParams};
+use auv_core::{
+    ControlInput, ControlOutput, Controller, Eta, Mat3, Mat6, Measurement, Reference, Tau, Vec3,
+    tracking_error,
+};
+use auv_dynamics::Remus;
+use auv_dynamics::kinematics::j_dot;
+use rbf_network::{AdaptationLaw, GaussianGrid, RbfNetwork};
+
+/// The robust term Q of eq. (13).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RobustTerm {
+    /// The paper's super-twisting-like term Q = −k₁N₁(s) + β, β̇ = −k₂N₂(s) (eqs. 13–14).
+    SuperTwisting,
+    /// A plain boundary-layer SMC for ablation: Q = −k₁ (sat(s/φ) + s), no integral state.
+    BoundaryLayer {
+        /// Boundary-layer thickness φ (units of s).
+        thickness: f64,
+    },
+}
+
+/// What the RBF networks see, and what they estimate (docs/controllers.md, "network inputs").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RbfInputs {
+    /// Default. The lumped term of eq. (8) is G(ζ) = J̇ν + J(η) a(ν, Θ) (+ disturbance), where
+    /// J̇ν is pure kinematics and a is the body-frame acceleration of every non-control force.
+    /// Six networks estimate â_j, each from the two body states that dominate it in
+    /// Prestero's sums: u̇ ← (u, w), v̇ ← (v, u), ẇ ← (w, u), ṗ ← (φ, p), q̇ ← (θ, q),
+    /// ṙ ← (r, v). Then Ĝ = J̇ν + J â, and network j adapts on (Jᵀs)_j.
+    BodyState,
+    /// Per earth-frame DOF, the inputs (s_j, η̇_j): the sliding variable and the DOF's rate.
+    SlidingRate,
+    /// Per earth-frame DOF, the errors (e_j, ė_j): the paper's "e_i is the input vector" and
+    /// the controllers spec's §1.3 default. It cannot represent a state-dependent G.
+    Errors,
+}
+
+impl RbfInputs {
+    /// All variants, for ablations.
+    pub const ALL: [RbfInputs; 3] = [RbfInputs::BodyState, RbfInputs::SlidingRate, RbfInputs::Errors];
+
+    /// A short name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            RbfInputs::BodyState => "body-state",
+            RbfInputs::SlidingRate => "sliding-rate",
+            RbfInputs::Errors => "errors",
+        }
+    }
+}
+
+/// Everything about the controller that an optimiser does not tune.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnsSettings {
+    /// Control period (s); β and Ŵ are integrated by explicit Euler at this period.
+    pub period: f64,
+    /// Per-axis limit of the body force τ (N, N·m): direction-preserving saturation.
+    pub tau_max: Tau,
+    /// `false` switches the RBF estimator off (f̂ ≡ 0): the ablation of the network.
+    pub rbf: bool,
+    /// What the networks see and estimate.
+    pub rbf_inputs: RbfInputs,
+    /// Gaussian nodes per network input (the grid is `rbf_nodes`², inputs normalised).
+    pub rbf_nodes: usize,
+    /// Width of the Gaussians in normalised input units (the grid spans [−1, 1]).
+    pub rbf_width: f64,
+    /// Normalising scales of network j's two inputs (an input equal to its scale sits on
+    /// the grid's edge). Defaults depend on [`RbfInputs`]; see [`AnsSettings::new`].
+    pub input_scale: [[f64; 2]; 6],
+    /// σ-modification (leakage) of the adaptation law.
+    pub sigma: f64,
+    /// Projection radius ‖Ŵ_j‖ ≤ W_max.
+    pub w_max: f64,
+    /// κ in N₂ (1.5 makes N₂ = N₁′N₁; the paper prints 1/3).
+    pub n2_coefficient: f64,
+    /// Form of eq. (17).
+    pub gain_formula: GainFormula,
+    /// The robust term.
+    pub robust: RobustTerm,
+    /// Add −G₀(ζ) from the nominal model to v (not the paper; off by default).
+    pub nominal_feedforward: bool,
+}
+
+impl AnsSettings {
+    /// Defaults (docs/controllers.md) for control period `period` and force limits `tau_max`.
+    pub fn new(period: f64, tau_max: Tau) -> Self {
+        Self {
+            period,
+            tau_max,
+            rbf: true,
+            rbf_inputs: RbfInputs::BodyState,
+            rbf_nodes: 5,
+            rbf_width: 0.5,
+            input_scale: Self::default_scales(RbfInputs::BodyState),
+            sigma: 1e-3,
+            w_max: 500.0,
+            n2_coefficient: N2_COEFFICIENT_PROOF,
+            gain_formula: GainFormula::Paper,
+            robust: RobustTerm::SuperTwisting,
+            nominal_feedforward: false,
+        }
+    }
+
+    /// Default input scales for a choice of inputs: body speeds ±2.5 m/s, body rates
+    /// ±1.5 rad/s, roll and pitch ±π/2 (BodyState); s ±1 and rates ±2.5 m/s, ±1.5 rad/s
+    /// (SlidingRate); errors ±1 m or rad and their rates ±1 (Errors).
+    pub fn default_scales(inputs: RbfInputs) -> [[f64; 2]; 6] {
+        use std::f64::consts::FRAC_PI_2;
+        match inputs {
+            RbfInputs::BodyState => [
+                [2.5, 2.5],
+                [2.5, 2.5],
+                [2.5, 2.5],
+                [FRAC_PI_2, 1.5],
+                [FRAC_PI_2, 1.5],
+                [1.5, 2.5],
+            ],
+            RbfInputs::SlidingRate => [
+                [1.0, 2.5],
+                [1.0, 2.5],
+                [1.0, 2.5],
+                [1.0, 1.5],
+                [1.0, 1.5],
+                [1.0, 1.5],
+            ],
+            RbfInputs::Errors => [[1.0, 1.0]; 6],
+        }
+    }
+
+    /// The same settings with other network inputs and their default scales.
+    pub fn with_rbf_inputs(mut self, inputs: RbfInputs) -> Self {
+        self.rbf_inputs = inputs;
+        self.input_scale = Self::default_scales(inputs);
+        self
+    }
+
+    fn validate(&self) -> Result<(), AnsError> {
+        let bad = |field: &str, value: f64, rule: &str| AnsError::Setting {
+            field: field.into(),
+            value,
+            rule: rule.into(),
+        };
+        if !(self.period.is_finite() && self.period > 0.0) {
+            return Err(bad("period", self.period, "must be finite and > 0"));
+        }
+        for (i, &t) in self.tau_max.iter().enumerate() {
+            if t.is_nan() || t <= 0.0 {
+                return Err(bad(&format!("tau_max[{i}]"), t, "must be > 0"));
+            }
+        }
+        if self.rbf_nodes < 2 || self.rbf_nodes > 15 {
+            return Err(bad("rbf_nodes", self.rbf_nodes as f64, "must be in [2, 15]"));
+        }
+        for (field, v) in [("rbf_width", self.rbf_width), ("w_max", self.w_max)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(field, v, "must be finite and > 0"));
+            }
+        }
+        if !(self.sigma.is_finite() && self.sigma >= 0.0) {
+            return Err(bad("sigma", self.sigma, "must be finite and >= 0"));
+        }
+        for (j, pair) in self.input_scale.iter().enumerate() {
+            for (i, &v) in pair.iter().enumerate() {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(bad(&format!("input_scale[{j}][{i}]"), v, "must be finite and > 0"));
+                }
+            }
+        }
+        if !(self.n2_coefficient.is_finite() && self.n2_coefficient >= 0.0) {
+            return Err(bad("n2_coefficient", self.n2_coefficient, "must be finite and >= 0"));
+        }
+        if let RobustTerm::BoundaryLayer { thickness } = self.robust
+            && !(thickness.is_finite() && thickness > 0.0)
+        {
+            return Err(bad("robust.thickness", thickness, "must be finite and > 0"));
+        }
+        Ok(())
+    }
+}
+
+/// What the last control step computed, for logs and tests.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AnsDiagnostics {
+    /// Sliding variables s_j.
+    pub s: [f64; 6],
+    /// RBF estimates f̂_j.
+    pub f_hat: [f64; 6],
+    /// Super-twisting integral states β_j.
+    pub beta: [f64; 6],
+    /// Saturation ratio ρ = max |τ_raw,i|/τ_max,i (> 1 means saturated).
+    pub rho: f64,
+}
+
+/// The adaptive neural sliding-mode controller.
+#[derive(Debug, Clone)]
+pub struct AnsController {
+    params: AnsParams,
+    settings: AnsSettings,
+    gains: [StGains; 6],
+    laws: [AdaptationLaw; 6],
+    m0: Mat6,
+    nominal: Remus,
+    nets: Vec<RbfNetwork<GaussianGrid>>,
+    beta: [f64; 6],
+    last: AnsDiagnostics,
+}
+
+impl AnsController {
+    /// A controller with parameters `params`, settings, and the nominal model whose mass
+    /// matrix M₀ (eq. A.1) it uses — the only model knowledge of the paper's law.
+    pub fn new(params: AnsParams, settings: AnsSettings, nominal: &Remus) -> Result<Self, AnsError> {
+        settings.validate()?;
+        AnsParams::from_vector(&params.to_vector())?;
+        let gains = std::array::from_fn(|j| {
+            let d = params.dof[j];
+            st_gains(d.a, d.h, d.k, d.b, settings.gain_formula)
+        });
+        let mut laws = [AdaptationLaw::default(); 6];
+        for (j, law) in laws.iter_mut().enumerate() {
+            *law = AdaptationLaw::new(params.dof[j].gamma, settings.sigma, settings.w_max)?;
+        }
+        let grid = GaussianGrid::uniform(2, -1.0, 1.0, settings.rbf_nodes, settings.rbf_width)?;
+        let net = RbfNetwork::new(grid)?;
+        Ok(Self {
+            params,
+            gains,
+            laws,
+            m0: *nominal.mass_matrix(),
+            nominal: nominal.clone(),
+            nets: vec![net; 6],
+            beta: [0.0; 6],
+            last: AnsDiagnostics::default(),
+            settings,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &AnsParams {
+        &self.params
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &AnsSettings {
+        &self.settings
+    }
+
+    /// The super-twisting gains k₁, k₂ per DOF (eqs. 17–18).
+    pub fn gains(&self) -> &[StGains; 6] {
+        &self.gains
+    }
+
+    /// What the last step computed.
+    pub fn diagnostics(&self) -> &AnsDiagnostics {
+        &self.last
+    }
+
+    /// The RBF network of DOF `j`.
+    pub fn network(&self, j: usize) -> &RbfNetwork<GaussianGrid> {
+        &self.nets[j]
+    }
+}
+
+/// R(Θ), T(Θ) and T(Θ)⁻¹ from one evaluation of the trigonometric functions.
+#[inline]
+fn attitude_matrices(phi: f64, theta: f64, psi: f64) -> (Mat3, Mat3, Mat3) {
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    let (spsi, cpsi) = psi.sin_cos();
+    let r = Mat3::new(
+        cpsi * cth,
+        -spsi * cphi + cpsi * sth * sphi,
+        spsi * sphi + cpsi * cphi * sth,
+        spsi * cth,
+        cpsi * cphi + sphi * sth * spsi,
+        -cpsi * sphi + sth * spsi * cphi,
+        -sth,
+        cth * sphi,
+        cth * cphi,
+    );
+    let tth = sth / cth;
+    let t = Mat3::new(1.0, sphi * tth, cphi * tth, 0.0, cphi, -sphi, 0.0, sphi / cth, cphi / cth);
+    let t_inv = Mat3::new(1.0, 0.0, -sth, 0.0, cphi, cth * sphi, 0.0, -sphi, cth * cphi);
+    (r, t, t_inv)
+}
+
+impl Controller for AnsController {
+    fn name(&self) -> &str {
+        "ans"
+    }
+
+    fn period(&self) -> f64 {
+        self.settings.period
+    }
+
+    fn reset(&mut self) {
+        self.beta = [0.0; 6];
+        for n in &mut self.nets {
+            n.reset();
+        }
+        self.last = AnsDiagnostics::default();
+    }
+
+    fn control(&mut self, t: f64, m: &Measurement, reference: &dyn Reference) -> ControlOutput {
+        let st = &self.settings;
+        let dt = st.period;
+        // 1. Kinematics at the measured attitude.
+        let (r, tm, t_inv) = attitude_matrices(m.eta[3], m.eta[4], m.eta[5]);
+        let lin = r * Vec3::new(m.nu[0], m.nu[1], m.nu[2]);
+        let ang = tm * Vec3::new(m.nu[3], m.nu[4], m.nu[5]);
+        let eta_dot = Eta::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
+        // 2.–3. Reference, errors and sliding variables (eq. 9).
+        let rp = reference.at(t);
+        let e = tracking_error(&rp.eta, &m.eta);
+        let e_dot = rp.eta_dot - eta_dot;
+        let mut s = [0.0; 6];
+        for j in 0..6 {
+            s[j] = e_dot[j] + self.params.dof[j].c * e[j];
+        }
+        // 4. RBF estimate of the lumped term (eqs. 11–12).
+        let mut f_hat = [0.0; 6];
+        let mut body_acc = [0.0; 6];
+        if st.rbf {
+            match st.rbf_inputs {
+                RbfInputs::BodyState => {
+                    let (u, vv, w) = (m.nu[0], m.nu[1], m.nu[2]);
+                    let (p, q, rr) = (m.nu[3], m.nu[4], m.nu[5]);
+                    let (phi, theta) = (m.eta[3], m.eta[4]);
+                    let inputs = [[u, w], [vv, u], [w, u], [phi, p], [theta, q], [rr, vv]];
+                    for j in 0..6 {
+                        let sc = st.input_scale[j];
+                        let x = [inputs[j][0] / sc[0], inputs[j][1] / sc[1]];
+                        body_acc[j] = self.nets[j].evaluate(&x).unwrap_or(0.0);
+                    }
+                    // Ĝ = J̇ν + J â (kinematics only; â from the networks).
+                    let jd_nu = j_dot(&m.eta, &m.nu) * m.nu;
+                    let al = r * Vec3::new(body_acc[0], body_acc[1], body_acc[2]);
+                    let aa = tm * Vec3::new(body_acc[3], body_acc[4], body_acc[5]);
+                    f_hat = [
+                        jd_nu[0] + al.x,
+                        jd_nu[1] + al.y,
+                        jd_nu[2] + al.z,
+                        jd_nu[3] + aa.x,
+                        jd_nu[4] + aa.y,
+                        jd_nu[5] + aa.z,
+                    ];
+                }
+                RbfInputs::SlidingRate | RbfInputs::Errors => {
+                    for j in 0..6 {
+                        let sc = st.input_scale[j];
+                        let raw = if st.rbf_inputs == RbfInputs::SlidingRate {
+                            [s[j], eta_dot[j]]
+                        } else {
+                            [e[j], e_dot[j]]
+                        };
+                        let x = [raw[0] / sc[0], raw[1] / sc[1]];
+                        f_hat[j] = self.nets[j].evaluate(&x).unwrap_or(0.0);
+                    }
+                }
+            }
+        }
+        let mut q = [0.0; 6];
+        let mut v = Eta::zeros();
+        for j in 0..6 {
+            let c = self.params.dof[j].c;
+            // 5. Robust term Q (eq. 13).
+            let k1 = self.gains[j].k1;
+            q[j] = match st.robust {
+                RobustTerm::SuperTwisting => -k1 * n1(s[j]) + self.beta[j],
+                RobustTerm::BoundaryLayer { thickness } => {
+                    -k1 * ((s[j] / thickness).clamp(-1.0, 1.0) + s[j])
+                }
+            };
+            // 6. Desired earth-frame acceleration.
+            v[j] = rp.eta_ddot[j] + c * e_dot[j] - f_hat[j] - q[j];
+        }
+        if st.nominal_feedforward {
+            v -= auv_dynamics::earth::lumped_g(&self.nominal, &m.eta, &m.nu);
+        }
+        // 7. τ = M₀ J⁻¹ v (eq. 10 with Jᵀ M_η = M₀ J⁻¹).
+        let vl = r.transpose() * Vec3::new(v[0], v[1], v[2]);
+        let va = t_inv * Vec3::new(v[3], v[4], v[5]);
+        let tau_raw = self.m0 * Tau::new(vl.x, vl.y, vl.z, va.x, va.y, va.z);
+        // 8. Direction-preserving saturation.
+        let rho = (0..6)
+            .map(|i| tau_raw[i].abs() / st.tau_max[i])
+            .fold(0.0, f64::max);
+        let saturated = rho > 1.0 || !rho.is_finite();
+        let tau = if rho > 1.0 && rho.is_finite() {
+            tau_raw / rho
+        } else if rho.is_finite() {
+            tau_raw
+        } else {
+            Tau::zeros()
+        };
+        // 9. Conditional integration (anti-windup): β and Ŵ move only on unsaturated steps.
+        if !saturated {
+            if let RobustTerm::SuperTwisting = st.robust {
+                for j in 0..6 {
+                    self.beta[j] -= dt * self.gains[j].k2 * n2(s[j], st.n2_coefficient);
+                }
+            }
+            if st.rbf {
+                // Ŵ̇ = −γ(σ_j h + σŴ) with σ_j = s_j, or (Jᵀs)_j for body-frame networks
+                // (then V = ½sᵀs + Σ W̃ᵀW̃/2γ gives V̇ = sᵀQ − …, controllers spec §1.4).
+                let drive = match st.rbf_inputs {
+                    RbfInputs::BodyState => {
+                        let sl = r.transpose() * Vec3::new(s[0], s[1], s[2]);
+                        let sa = tm.transpose() * Vec3::new(s[3], s[4], s[5]);
+                        [sl.x, sl.y, sl.z, sa.x, sa.y, sa.z]
+                    }
+                    _ => s,
+                };
+                for j in 0..6 {
+                    if drive[j].is_finite() {
+                        let _ = self.nets[j].adapt(drive[j], dt, &self.laws[j]);
+                    }
+                }
+            }
+        }
+        self.last = AnsDiagnostics { s, f_hat, beta: self.beta, rho };
+        ControlOutput { input: ControlInput::Generalized(tau), saturated }
+    }
+}
