@@ -1,1 +1,40 @@
-//! rbf-network (under construction in this change).
+//! Gaussian radial-basis-function (RBF) networks for adaptive control: allocation-free
+//! evaluation and a bounded online weight-adaptation law.
+//!
+//! Domain-free: vectors in, scalars out. The adaptive neural sliding-mode controller uses one
+//! network per degree of freedom (controllers-spec §1.3): inputs `x = [e/E, ė/Ė, …]`,
+//! `m` Gaussian nodes on a grid, output `f̂ = Ŵᵀh(x)` (paper eqs. 11–12), adapted online by
+//! `Ŵ̇ = −γ(s·h + σŴ)` with projection `‖Ŵ‖ ≤ W_max` (§1.4).
+//!
+//! * [`GaussianGrid`]: tensor-product grid, `h_i(x) = Π_d exp(−(x_d − c_{d,i_d})²/(2b_d²))`,
+//!   evaluated with two `exp` per input (a multiplicative recurrence along each axis) instead
+//!   of one per node.
+//! * [`ScatteredGaussians`]: arbitrary centres, one `exp` per node.
+//! * [`RbfNetwork`]: weights + activation buffer; [`RbfNetwork::evaluate`],
+//!   [`RbfNetwork::gradient`], [`RbfNetwork::adapt`] with an [`AdaptationLaw`].
+//!
+//! ```
+//! use rbf_network::{AdaptationLaw, GaussianGrid, RbfNetwork};
+//! let grid = GaussianGrid::uniform(2, -1.0, 1.0, 5, 0.5)?; // spec §1.3 default
+//! let mut net = RbfNetwork::new(grid)?;
+//! let law = AdaptationLaw::new(20.0, 1e-3, 50.0)?;        // spec §1.4 defaults
+//! let x = [0.2, -0.3];
+//! let target = 1.5;
+//! for _ in 0..200 {
+//!     let y_hat = net.evaluate(&x)?;                      // stores h(x)
+//!     net.adapt(y_hat - target, 0.005, &law)?;            // LMS reading: s = ŷ − y
+//! }
+//! assert!((net.evaluate(&x)? - target).abs() < 1e-2);     // σ leaves a small bias
+//! assert!(net.weight_norm() <= law.w_max());
+//! # Ok::<(), rbf_network::Error>(())
+//! ```
+
+mod basis;
+mod error;
+mod grid;
+mod network;
+
+pub use basis::{Basis, ScatteredGaussians};
+pub use error::Error;
+pub use grid::{GaussianGrid, GridAxis, MAX_GRID_NODES};
+pub use network::{AdaptationLaw, RbfNetwork};
