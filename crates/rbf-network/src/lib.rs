@@ -9,6 +9,7 @@
 //! * [`GaussianGrid`]: tensor-product grid, `h_i(x) = Π_d exp(−(x_d − c_{d,i_d})²/(2b_d²))`,
 //!   evaluated with two `exp` per input (a multiplicative recurrence along each axis) instead
 //!   of one per node.
+//! * [`Grid2Network`]: the two-input N × N case with compile-time size, for inner loops.
 //! * [`ScatteredGaussians`]: arbitrary centres, one `exp` per node.
 //! * [`RbfNetwork`]: weights + activation buffer; [`RbfNetwork::evaluate`],
 //!   [`RbfNetwork::gradient`], [`RbfNetwork::adapt`] with an [`AdaptationLaw`].
@@ -31,10 +32,12 @@
 
 mod basis;
 mod error;
+mod fixed;
 mod grid;
 mod network;
 
 pub use basis::{Basis, ScatteredGaussians};
 pub use error::Error;
+pub use fixed::Grid2Network;
 pub use grid::{GaussianGrid, GridAxis, MAX_GRID_NODES};
 pub use network::{AdaptationLaw, RbfNetwork};

@@ -7,8 +7,10 @@ use auv_core::{
     tracking_error,
 };
 use auv_dynamics::Remus;
-use auv_dynamics::kinematics::j_dot;
-use rbf_network::{AdaptationLaw, GaussianGrid, RbfNetwork};
+use rbf_network::{AdaptationLaw, Grid2Network};
+
+/// Gaussian nodes per network input: each network is a `RBF_NODES` × `RBF_NODES` grid.
+pub const RBF_NODES: usize = 5;
 
 /// The robust term Q of eq. (13).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,7 +42,11 @@ pub enum RbfInputs {
 
 impl RbfInputs {
     /// All variants, for ablations.
-    pub const ALL: [RbfInputs; 3] = [RbfInputs::BodyState, RbfInputs::SlidingRate, RbfInputs::Errors];
+    pub const ALL: [RbfInputs; 3] = [
+        RbfInputs::BodyState,
+        RbfInputs::SlidingRate,
+        RbfInputs::Errors,
+    ];
 
     /// A short name.
     pub fn name(&self) -> &'static str {
@@ -63,8 +69,6 @@ pub struct AnsSettings {
     pub rbf: bool,
     /// What the networks see and estimate.
     pub rbf_inputs: RbfInputs,
-    /// Gaussian nodes per network input (the grid is `rbf_nodes`², inputs normalised).
-    pub rbf_nodes: usize,
     /// Width of the Gaussians in normalised input units (the grid spans [−1, 1]).
     pub rbf_width: f64,
     /// Normalising scales of network j's two inputs (an input equal to its scale sits on
@@ -92,7 +96,6 @@ impl AnsSettings {
             tau_max,
             rbf: true,
             rbf_inputs: RbfInputs::BodyState,
-            rbf_nodes: 5,
             rbf_width: 0.5,
             input_scale: Self::default_scales(RbfInputs::BodyState),
             sigma: 1e-3,
@@ -151,9 +154,6 @@ impl AnsSettings {
                 return Err(bad(&format!("tau_max[{i}]"), t, "must be > 0"));
             }
         }
-        if self.rbf_nodes < 2 || self.rbf_nodes > 15 {
-            return Err(bad("rbf_nodes", self.rbf_nodes as f64, "must be in [2, 15]"));
-        }
         for (field, v) in [("rbf_width", self.rbf_width), ("w_max", self.w_max)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(bad(field, v, "must be finite and > 0"));
@@ -165,12 +165,20 @@ impl AnsSettings {
         for (j, pair) in self.input_scale.iter().enumerate() {
             for (i, &v) in pair.iter().enumerate() {
                 if !(v.is_finite() && v > 0.0) {
-                    return Err(bad(&format!("input_scale[{j}][{i}]"), v, "must be finite and > 0"));
+                    return Err(bad(
+                        &format!("input_scale[{j}][{i}]"),
+                        v,
+                        "must be finite and > 0",
+                    ));
                 }
             }
         }
         if !(self.n2_coefficient.is_finite() && self.n2_coefficient >= 0.0) {
-            return Err(bad("n2_coefficient", self.n2_coefficient, "must be finite and >= 0"));
+            return Err(bad(
+                "n2_coefficient",
+                self.n2_coefficient,
+                "must be finite and >= 0",
+            ));
         }
         if let RobustTerm::BoundaryLayer { thickness } = self.robust
             && !(thickness.is_finite() && thickness > 0.0)
@@ -203,7 +211,7 @@ pub struct AnsController {
     laws: [AdaptationLaw; 6],
     m0: Mat6,
     nominal: Remus,
-    nets: Vec<RbfNetwork<GaussianGrid>>,
+    nets: [Grid2Network<RBF_NODES>; 6],
     beta: [f64; 6],
     last: AnsDiagnostics,
 }
@@ -211,7 +219,11 @@ pub struct AnsController {
 impl AnsController {
     /// A controller with parameters `params`, settings, and the nominal model whose mass
     /// matrix M₀ (eq. A.1) it uses — the only model knowledge of the paper's law.
-    pub fn new(params: AnsParams, settings: AnsSettings, nominal: &Remus) -> Result<Self, AnsError> {
+    pub fn new(
+        params: AnsParams,
+        settings: AnsSettings,
+        nominal: &Remus,
+    ) -> Result<Self, AnsError> {
         settings.validate()?;
         AnsParams::from_vector(&params.to_vector())?;
         let gains = std::array::from_fn(|j| {
@@ -222,15 +234,14 @@ impl AnsController {
         for (j, law) in laws.iter_mut().enumerate() {
             *law = AdaptationLaw::new(params.dof[j].gamma, settings.sigma, settings.w_max)?;
         }
-        let grid = GaussianGrid::uniform(2, -1.0, 1.0, settings.rbf_nodes, settings.rbf_width)?;
-        let net = RbfNetwork::new(grid)?;
+        let net = Grid2Network::<RBF_NODES>::uniform(-1.0, 1.0, settings.rbf_width)?;
         Ok(Self {
             params,
             gains,
             laws,
             m0: *nominal.mass_matrix(),
             nominal: nominal.clone(),
-            nets: vec![net; 6],
+            nets: std::array::from_fn(|_| net.clone()),
             beta: [0.0; 6],
             last: AnsDiagnostics::default(),
             settings,
@@ -258,32 +269,117 @@ impl AnsController {
     }
 
     /// The RBF network of DOF `j`.
-    pub fn network(&self, j: usize) -> &RbfNetwork<GaussianGrid> {
+    pub fn network(&self, j: usize) -> &Grid2Network<RBF_NODES> {
         &self.nets[j]
     }
 }
 
-/// R(Θ), T(Θ) and T(Θ)⁻¹ from one evaluation of the trigonometric functions.
-#[inline]
-fn attitude_matrices(phi: f64, theta: f64, psi: f64) -> (Mat3, Mat3, Mat3) {
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
-    let (spsi, cpsi) = psi.sin_cos();
-    let r = Mat3::new(
-        cpsi * cth,
-        -spsi * cphi + cpsi * sth * sphi,
-        spsi * sphi + cpsi * cphi * sth,
-        spsi * cth,
-        cpsi * cphi + sphi * sth * spsi,
-        -cpsi * sphi + sth * spsi * cphi,
-        -sth,
-        cth * sphi,
-        cth * cphi,
-    );
-    let tth = sth / cth;
-    let t = Mat3::new(1.0, sphi * tth, cphi * tth, 0.0, cphi, -sphi, 0.0, sphi / cth, cphi / cth);
-    let t_inv = Mat3::new(1.0, 0.0, -sth, 0.0, cphi, cth * sphi, 0.0, -sphi, cth * cphi);
-    (r, t, t_inv)
+/// The attitude-dependent matrices of one control step, from one evaluation of sin/cos.
+struct Attitude {
+    r: Mat3,
+    t: Mat3,
+    t_inv: Mat3,
+    sphi: f64,
+    cphi: f64,
+    sth: f64,
+    cth: f64,
+}
+
+impl Attitude {
+    /// R(Θ), T(Θ), T(Θ)⁻¹ (Fossen 2011, eqs. 2.18, 2.28–2.29).
+    #[inline]
+    fn new(phi: f64, theta: f64, psi: f64) -> Self {
+        let (sphi, cphi) = phi.sin_cos();
+        let (sth, cth) = theta.sin_cos();
+        let (spsi, cpsi) = psi.sin_cos();
+        let r = Mat3::new(
+            cpsi * cth,
+            -spsi * cphi + cpsi * sth * sphi,
+            spsi * sphi + cpsi * cphi * sth,
+            spsi * cth,
+            cpsi * cphi + sphi * sth * spsi,
+            -cpsi * sphi + sth * spsi * cphi,
+            -sth,
+            cth * sphi,
+            cth * cphi,
+        );
+        let tth = sth / cth;
+        let t = Mat3::new(
+            1.0,
+            sphi * tth,
+            cphi * tth,
+            0.0,
+            cphi,
+            -sphi,
+            0.0,
+            sphi / cth,
+            cphi / cth,
+        );
+        let t_inv = Mat3::new(
+            1.0,
+            0.0,
+            -sth,
+            0.0,
+            cphi,
+            cth * sphi,
+            0.0,
+            -sphi,
+            cth * cphi,
+        );
+        Self {
+            r,
+            t,
+            t_inv,
+            sphi,
+            cphi,
+            sth,
+            cth,
+        }
+    }
+
+    /// J̇(η, ν)ν = [R (ω × v); Ṫ ω] with Ṫ = ∂T/∂φ φ̇ + ∂T/∂θ θ̇ (pure kinematics), reusing
+    /// this step's sin/cos; `ang` = T ω = (φ̇, θ̇, ψ̇).
+    #[inline]
+    fn j_dot_nu(&self, v: &Vec3, w: &Vec3, ang: &Vec3) -> Eta {
+        let lin = self.r * w.cross(v);
+        let (sphi, cphi, sth, cth) = (self.sphi, self.cphi, self.sth, self.cth);
+        let (q, r) = (w.y, w.z);
+        let tth = sth / cth;
+        let a = q * sphi + r * cphi;
+        let b = q * cphi - r * sphi;
+        let c2 = cth * cth;
+        let (phid, thetad) = (ang.x, ang.y);
+        Eta::new(
+            lin.x,
+            lin.y,
+            lin.z,
+            phid * b * tth + thetad * a / c2,
+            -phid * a,
+            phid * b / cth + thetad * a * sth / c2,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use auv_core::Nu;
+
+    #[test]
+    fn j_dot_nu_matches_the_kinematics_crate() {
+        for &(phi, theta, psi) in &[(0.3, -0.4, 0.8), (1.0, 0.78, -2.0), (-2.5, 1.2, 3.0)] {
+            let eta = Eta::new(1.0, 2.0, 3.0, phi, theta, psi);
+            let nu = Nu::new(1.2, -0.3, 0.2, 0.4, -0.5, 0.3);
+            let att = Attitude::new(phi, theta, psi);
+            let (v, w) = (
+                Vec3::new(nu[0], nu[1], nu[2]),
+                Vec3::new(nu[3], nu[4], nu[5]),
+            );
+            let got = att.j_dot_nu(&v, &w, &(att.t * w));
+            let want = auv_dynamics::kinematics::j_dot(&eta, &nu) * nu;
+            assert!((got - want).amax() < 1e-12, "{got:?} vs {want:?}");
+        }
+    }
 }
 
 impl Controller for AnsController {
@@ -307,9 +403,12 @@ impl Controller for AnsController {
         let st = &self.settings;
         let dt = st.period;
         // 1. Kinematics at the measured attitude.
-        let (r, tm, t_inv) = attitude_matrices(m.eta[3], m.eta[4], m.eta[5]);
-        let lin = r * Vec3::new(m.nu[0], m.nu[1], m.nu[2]);
-        let ang = tm * Vec3::new(m.nu[3], m.nu[4], m.nu[5]);
+        let att = Attitude::new(m.eta[3], m.eta[4], m.eta[5]);
+        let (r, tm, t_inv) = (&att.r, &att.t, &att.t_inv);
+        let body_v = Vec3::new(m.nu[0], m.nu[1], m.nu[2]);
+        let body_w = Vec3::new(m.nu[3], m.nu[4], m.nu[5]);
+        let lin = r * body_v;
+        let ang = tm * body_w;
         let eta_dot = Eta::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
         // 2.–3. Reference, errors and sliding variables (eq. 9).
         let rp = reference.at(t);
@@ -332,10 +431,10 @@ impl Controller for AnsController {
                     for j in 0..6 {
                         let sc = st.input_scale[j];
                         let x = [inputs[j][0] / sc[0], inputs[j][1] / sc[1]];
-                        body_acc[j] = self.nets[j].evaluate(&x).unwrap_or(0.0);
+                        body_acc[j] = self.nets[j].evaluate(x[0], x[1]);
                     }
                     // Ĝ = J̇ν + J â (kinematics only; â from the networks).
-                    let jd_nu = j_dot(&m.eta, &m.nu) * m.nu;
+                    let jd_nu = att.j_dot_nu(&body_v, &body_w, &ang);
                     let al = r * Vec3::new(body_acc[0], body_acc[1], body_acc[2]);
                     let aa = tm * Vec3::new(body_acc[3], body_acc[4], body_acc[5]);
                     f_hat = [
@@ -356,7 +455,7 @@ impl Controller for AnsController {
                             [e[j], e_dot[j]]
                         };
                         let x = [raw[0] / sc[0], raw[1] / sc[1]];
-                        f_hat[j] = self.nets[j].evaluate(&x).unwrap_or(0.0);
+                        f_hat[j] = self.nets[j].evaluate(x[0], x[1]);
                     }
                 }
             }
@@ -414,13 +513,19 @@ impl Controller for AnsController {
                     _ => s,
                 };
                 for j in 0..6 {
-                    if drive[j].is_finite() {
-                        let _ = self.nets[j].adapt(drive[j], dt, &self.laws[j]);
-                    }
+                    self.nets[j].adapt(drive[j], dt, &self.laws[j]);
                 }
             }
         }
-        self.last = AnsDiagnostics { s, f_hat, beta: self.beta, rho };
-        ControlOutput { input: ControlInput::Generalized(tau), saturated }
+        self.last = AnsDiagnostics {
+            s,
+            f_hat,
+            beta: self.beta,
+            rho,
+        };
+        ControlOutput {
+            input: ControlInput::Generalized(tau),
+            saturated,
+        }
     }
 }

@@ -96,8 +96,14 @@ mod tests {
         for ((a, h, k, b), paper, vgsta) in cases {
             let p = st_gains(a, h, k, b, GainFormula::Paper);
             let v = st_gains(a, h, k, b, GainFormula::Vgsta);
-            assert!((p.k1 - paper.0).abs() < 1e-12 && (p.k2 - paper.1).abs() < 1e-12, "{p:?}");
-            assert!((v.k1 - vgsta.0).abs() < 1e-12 && (v.k2 - vgsta.1).abs() < 1e-12, "{v:?}");
+            assert!(
+                (p.k1 - paper.0).abs() < 1e-12 && (p.k2 - paper.1).abs() < 1e-12,
+                "{p:?}"
+            );
+            assert!(
+                (v.k1 - vgsta.0).abs() < 1e-12 && (v.k2 - vgsta.1).abs() < 1e-12,
+                "{v:?}"
+            );
             assert!(!p.clamped);
         }
         assert!(st_gains(1.0, 0.05, 20.0, 0.05, GainFormula::Paper).clamped);

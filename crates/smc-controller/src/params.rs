@@ -39,12 +39,36 @@ pub struct ParamBound {
 
 /// Bounds of [c, A, H, K, B, γ] (controllers spec §1.8).
 pub const BOUNDS: [ParamBound; PER_DOF] = [
-    ParamBound { lower: 0.2, upper: 5.0, encoding: Encoding::Linear },
-    ParamBound { lower: 0.01, upper: 50.0, encoding: Encoding::Log10 },
-    ParamBound { lower: 0.05, upper: 2.0, encoding: Encoding::Log10 },
-    ParamBound { lower: 0.0, upper: 20.0, encoding: Encoding::Linear },
-    ParamBound { lower: 0.05, upper: 20.0, encoding: Encoding::Log10 },
-    ParamBound { lower: 0.1, upper: 500.0, encoding: Encoding::Log10 },
+    ParamBound {
+        lower: 0.2,
+        upper: 5.0,
+        encoding: Encoding::Linear,
+    },
+    ParamBound {
+        lower: 0.01,
+        upper: 50.0,
+        encoding: Encoding::Log10,
+    },
+    ParamBound {
+        lower: 0.05,
+        upper: 2.0,
+        encoding: Encoding::Log10,
+    },
+    ParamBound {
+        lower: 0.0,
+        upper: 20.0,
+        encoding: Encoding::Linear,
+    },
+    ParamBound {
+        lower: 0.05,
+        upper: 20.0,
+        encoding: Encoding::Log10,
+    },
+    ParamBound {
+        lower: 0.1,
+        upper: 500.0,
+        encoding: Encoding::Log10,
+    },
 ];
 
 /// One DOF's parameters.
@@ -69,7 +93,14 @@ impl DofParams {
         [self.c, self.a, self.h, self.k, self.b, self.gamma]
     }
     fn from_array(v: [f64; PER_DOF]) -> Self {
-        Self { c: v[0], a: v[1], h: v[2], k: v[3], b: v[4], gamma: v[5] }
+        Self {
+            c: v[0],
+            a: v[1],
+            h: v[2],
+            k: v[3],
+            b: v[4],
+            gamma: v[5],
+        }
     }
 }
 
@@ -84,9 +115,25 @@ impl Default for AnsParams {
     /// Defaults that track all three references of the paper on the default vehicle
     /// (docs/controllers.md explains how they were chosen and what was measured).
     fn default() -> Self {
-        let trans = DofParams { c: 1.5, a: 2.0, h: 0.5, k: 2.0, b: 2.0, gamma: 300.0 };
-        let rot = DofParams { c: 2.0, a: 20.0, h: 0.5, k: 2.0, b: 2.0, gamma: 300.0 };
-        Self { dof: [trans, trans, trans, rot, rot, rot] }
+        let trans = DofParams {
+            c: 1.5,
+            a: 2.0,
+            h: 0.5,
+            k: 2.0,
+            b: 2.0,
+            gamma: 300.0,
+        };
+        let rot = DofParams {
+            c: 2.0,
+            a: 20.0,
+            h: 0.5,
+            k: 2.0,
+            b: 2.0,
+            gamma: 300.0,
+        };
+        Self {
+            dof: [trans, trans, trans, rot, rot, rot],
+        }
     }
 }
 
@@ -112,7 +159,11 @@ impl AnsParams {
     /// From values in vector order, checked against the bounds.
     pub fn from_vector(v: &[f64]) -> Result<Self, AnsError> {
         if v.len() != N_PARAMS {
-            return Err(AnsError::Length { field: "params", expected: N_PARAMS, got: v.len() });
+            return Err(AnsError::Length {
+                field: "params",
+                expected: N_PARAMS,
+                got: v.len(),
+            });
         }
         let names = Self::names();
         let bounds = Self::bounds();
@@ -155,7 +206,11 @@ impl AnsParams {
     /// Decodes an optimiser's vector (clamping round-off at the bounds), then checks it.
     pub fn decode(x: &[f64]) -> Result<Self, AnsError> {
         if x.len() != N_PARAMS {
-            return Err(AnsError::Length { field: "params", expected: N_PARAMS, got: x.len() });
+            return Err(AnsError::Length {
+                field: "params",
+                expected: N_PARAMS,
+                got: x.len(),
+            });
         }
         let b = Self::bounds();
         let v: Vec<f64> = (0..N_PARAMS)
@@ -164,7 +219,11 @@ impl AnsParams {
                     Encoding::Linear => x[i],
                     Encoding::Log10 => 10f64.powf(x[i]),
                 };
-                if raw.is_finite() { raw.clamp(b[i].lower, b[i].upper) } else { raw }
+                if raw.is_finite() {
+                    raw.clamp(b[i].lower, b[i].upper)
+                } else {
+                    raw
+                }
             })
             .collect();
         Self::from_vector(&v)
@@ -182,7 +241,14 @@ impl AnsParams {
 
     /// As [`AnsParams::from_toml_str`], from a parsed table.
     pub fn from_table(table: &toml::Table) -> Result<Self, AnsError> {
-        const META: [&str; 6] = ["cost", "controller", "command", "settings", "tuning", "history"];
+        const META: [&str; 6] = [
+            "cost",
+            "controller",
+            "command",
+            "settings",
+            "tuning",
+            "history",
+        ];
         let names = Self::names();
         let mut v = Self::default().to_vector();
         for (key, value) in table {
@@ -241,23 +307,41 @@ mod tests {
         assert_eq!(sorted.len(), N_PARAMS);
         let d = AnsParams::default().to_vector();
         for (i, b) in AnsParams::bounds().iter().enumerate() {
-            assert!(d[i] >= b.lower && d[i] <= b.upper, "default {} out of bounds", names[i]);
+            assert!(
+                d[i] >= b.lower && d[i] <= b.upper,
+                "default {} out of bounds",
+                names[i]
+            );
         }
     }
 
     #[test]
     fn toml_files_use_the_names_and_are_checked() {
-        let p = AnsParams::from_toml_str("c_x = 2.5\ngamma_psi = 100\ncost = 12.0\n[settings]\nx = 1\n").unwrap();
+        let p = AnsParams::from_toml_str(
+            "c_x = 2.5\ngamma_psi = 100\ncost = 12.0\n[settings]\nx = 1\n",
+        )
+        .unwrap();
         assert_eq!(p.dof[0].c, 2.5);
         assert_eq!(p.dof[5].gamma, 100.0);
         assert_eq!(p.dof[1], AnsParams::default().dof[1]);
-        let e = AnsParams::from_toml_str("c_x = 9.0").unwrap_err().to_string();
-        assert!(e.contains("c_x") && e.contains("0.2") && e.contains('5'), "{e}");
-        let e = AnsParams::from_toml_str("cx = 1.0").unwrap_err().to_string();
+        let e = AnsParams::from_toml_str("c_x = 9.0")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("c_x") && e.contains("0.2") && e.contains('5'),
+            "{e}"
+        );
+        let e = AnsParams::from_toml_str("cx = 1.0")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("cx"), "{e}");
-        let e = AnsParams::from_toml_str("a_y = \"big\"").unwrap_err().to_string();
+        let e = AnsParams::from_toml_str("a_y = \"big\"")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("a_y"), "{e}");
-        let e = AnsParams::from_vector(&[f64::NAN; N_PARAMS]).unwrap_err().to_string();
+        let e = AnsParams::from_vector(&[f64::NAN; N_PARAMS])
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("c_x"), "{e}");
         let text = toml::to_string(&p.to_table()).unwrap();
         assert_eq!(AnsParams::from_toml_str(&text).unwrap(), p);

@@ -1,0 +1,183 @@
+//! A two-input grid network of fixed size, for the controller's inner loop.
+//!
+//! [`Grid2Network<N>`] is the special case the ANS controller runs six times per control
+//! step: an N × N tensor grid on two inputs. The node count is a compile-time constant, so
+//! activations and weights live in stack arrays, the loops unroll, and nothing is checked
+//! twice. It computes exactly what [`RbfNetwork`](crate::RbfNetwork) on the same
+//! [`GaussianGrid`](crate::GaussianGrid) computes (tested), with the same recurrence
+//! (two `exp` per input).
+
+use crate::{AdaptationLaw, Error, GridAxis};
+
+/// An N × N Gaussian grid network on two inputs: ŷ = Ŵᵀh(x), h_{ab} = g_a(x₀)·g_b(x₁).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid2Network<const N: usize> {
+    axes: [GridAxis; 2],
+    weights: [[f64; N]; N],
+    h: [[f64; N]; N],
+}
+
+impl<const N: usize> Grid2Network<N> {
+    /// A network on two axes of `N` centres each; weights 0.
+    ///
+    /// # Errors
+    /// [`Error::OutOfRange`] (`axes[d].n`) when an axis does not have `N` centres.
+    pub fn new(axis0: GridAxis, axis1: GridAxis) -> Result<Self, Error> {
+        for (d, a) in [&axis0, &axis1].into_iter().enumerate() {
+            if a.len() != N {
+                return Err(Error::range_at(
+                    "axes.n",
+                    d,
+                    a.len() as f64,
+                    "equal to the network's N",
+                ));
+            }
+        }
+        Ok(Self {
+            axes: [axis0, axis1],
+            weights: [[0.0; N]; N],
+            h: [[0.0; N]; N],
+        })
+    }
+
+    /// Both inputs on `[lo, hi]` with `N` centres and width `width`.
+    ///
+    /// # Errors
+    /// As [`GridAxis::new`].
+    pub fn uniform(lo: f64, hi: f64, width: f64) -> Result<Self, Error> {
+        Self::new(
+            GridAxis::new(lo, hi, N, width)?,
+            GridAxis::new(lo, hi, N, width)?,
+        )
+    }
+
+    /// ŷ(x), storing h(x) for the next [`adapt`](Self::adapt). A non-finite input gives
+    /// ŷ = 0 and h = 0, so the following adaptation does nothing (no NaN reaches the weights).
+    #[inline]
+    pub fn evaluate(&mut self, x0: f64, x1: f64) -> f64 {
+        if !(x0.is_finite() && x1.is_finite()) {
+            self.h = [[0.0; N]; N];
+            return 0.0;
+        }
+        let mut g0 = [0.0; N];
+        let mut g1 = [0.0; N];
+        self.axes[0].factors(x0, |k, g| g0[k] = g);
+        self.axes[1].factors(x1, |k, g| g1[k] = g);
+        let mut y = 0.0;
+        for a in 0..N {
+            for b in 0..N {
+                let h = g0[a] * g1[b];
+                self.h[a][b] = h;
+                y += self.weights[a][b] * h;
+            }
+        }
+        y
+    }
+
+    /// One explicit-Euler step of Ŵ̇ = −γ(s·h + σŴ) with the activations of the last
+    /// [`evaluate`](Self::evaluate), then projection onto ‖Ŵ‖ ≤ W_max (the same law and sign
+    /// convention as [`RbfNetwork::adapt`](crate::RbfNetwork::adapt)). A non-finite `s` or
+    /// `dt` does nothing.
+    #[inline]
+    pub fn adapt(&mut self, s: f64, dt: f64, law: &AdaptationLaw) {
+        if !(s.is_finite() && dt.is_finite()) {
+            return;
+        }
+        let keep = 1.0 - dt * law.gamma() * law.sigma();
+        let push = dt * law.gamma() * s;
+        let mut norm2 = 0.0;
+        for a in 0..N {
+            for b in 0..N {
+                let w = self.weights[a][b] * keep - push * self.h[a][b];
+                self.weights[a][b] = w;
+                norm2 += w * w;
+            }
+        }
+        let w_max = law.w_max();
+        if norm2 > w_max * w_max {
+            let scale = w_max / norm2.sqrt();
+            for row in &mut self.weights {
+                for w in row {
+                    *w *= scale;
+                }
+            }
+        }
+    }
+
+    /// The weights, row-major (first input slowest), as [`RbfNetwork`](crate::RbfNetwork) orders them.
+    pub fn weights(&self) -> &[f64] {
+        self.weights.as_flattened()
+    }
+
+    /// The activations of the last evaluation, row-major.
+    pub fn last_activations(&self) -> &[f64] {
+        self.h.as_flattened()
+    }
+
+    /// ‖Ŵ‖.
+    pub fn weight_norm(&self) -> f64 {
+        self.weights().iter().map(|w| w * w).sum::<f64>().sqrt()
+    }
+
+    /// Weights and activations back to 0.
+    pub fn reset(&mut self) {
+        self.weights = [[0.0; N]; N];
+        self.h = [[0.0; N]; N];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{GaussianGrid, RbfNetwork};
+
+    /// Same grid, same inputs, same adaptation: the fixed network and the general one agree.
+    #[test]
+    fn equals_the_general_network() {
+        let law = AdaptationLaw::new(50.0, 1e-2, 3.0).unwrap();
+        let mut fixed = Grid2Network::<5>::uniform(-1.0, 1.0, 0.5).unwrap();
+        let mut general =
+            RbfNetwork::new(GaussianGrid::uniform(2, -1.0, 1.0, 5, 0.5).unwrap()).unwrap();
+        for k in 0..400 {
+            let t = k as f64 * 0.01;
+            let (x0, x1) = ((1.3 * t).sin() * 1.4, (0.7 * t).cos() * 0.9);
+            let a = fixed.evaluate(x0, x1);
+            let b = general.evaluate(&[x0, x1]).unwrap();
+            assert!(
+                (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+                "step {k}: {a} vs {b}"
+            );
+            let s = (2.0 * t).sin() - a;
+            fixed.adapt(s, 0.01, &law);
+            general.adapt(s, 0.01, &law).unwrap();
+        }
+        for (a, b) in fixed.weights().iter().zip(general.weights()) {
+            assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0));
+        }
+        assert!(fixed.weight_norm() <= 3.0 * (1.0 + 1e-12));
+    }
+
+    #[test]
+    fn non_finite_input_is_harmless() {
+        let law = AdaptationLaw::default();
+        let mut n = Grid2Network::<5>::uniform(-1.0, 1.0, 0.5).unwrap();
+        n.evaluate(0.1, 0.2);
+        n.adapt(1.0, 0.01, &law);
+        let w = n.weights().to_vec();
+        assert_eq!(n.evaluate(f64::NAN, 0.0), 0.0);
+        n.adapt(1.0, 0.01, &law);
+        n.adapt(f64::NAN, 0.01, &law);
+        // h = 0 after a non-finite input: only the leakage acts; a non-finite s does nothing.
+        let keep = 1.0 - 0.01 * law.gamma() * law.sigma();
+        assert!(n.weights().iter().zip(&w).all(|(a, b)| *a == b * keep));
+        assert!(n.weights().iter().all(|v| v.is_finite()));
+        assert!(Grid2Network::<4>::uniform(-1.0, 1.0, 0.5).is_ok());
+        assert!(
+            Grid2Network::<4>::new(
+                GridAxis::new(-1.0, 1.0, 5, 0.5).unwrap(),
+                GridAxis::new(-1.0, 1.0, 4, 0.5).unwrap()
+            )
+            .is_err()
+        );
+    }
+}
