@@ -207,7 +207,7 @@ impl Current {
         match &self.kind {
             CurrentKind::Constant(v) => (*v, Vec3::zeros()),
             CurrentKind::Sampled(p) => {
-                let (v, d) = p.eval(t);
+                let (v, d) = p.eval_prefix::<3>(t);
                 (Vec3::new(v[0], v[1], v[2]), Vec3::new(d[0], d[1], d[2]))
             }
         }
@@ -218,7 +218,7 @@ impl Current {
         match &self.kind {
             CurrentKind::Constant(v) => (v.norm(), v.y.atan2(v.x)),
             CurrentKind::Sampled(p) => {
-                let (v, _) = p.eval(t);
+                let v = p.value(t);
                 (v[3], v[4])
             }
         }

@@ -23,6 +23,8 @@ pub const MAX_GRID_POINTS: usize = 20_000_000;
 pub struct SampledPath<const N: usize> {
     step: f64,
     inv_step: f64,
+    /// (values.len() − 1) as f64, precomputed (the conversion costs more than the lookup).
+    last: f64,
     values: Arc<[[f64; N]]>,
 }
 
@@ -30,9 +32,11 @@ impl<const N: usize> SampledPath<N> {
     /// Wraps grid values `values[j]` at t_j = j·`step` (at least one value).
     pub(crate) fn new(step: f64, values: Vec<[f64; N]>) -> Self {
         debug_assert!(!values.is_empty() && step > 0.0);
+        debug_assert!(values.len() <= MAX_GRID_POINTS);
         Self {
             step,
             inv_step: 1.0 / step,
+            last: (values.len() - 1) as f64,
             values: values.into(),
         }
     }
@@ -56,28 +60,65 @@ impl<const N: usize> SampledPath<N> {
     /// derivative is the following segment's slope).
     #[inline(always)]
     pub fn eval(&self, t: f64) -> ([f64; N], [f64; N]) {
-        let s = t * self.inv_step;
-        let last = self.values.len() - 1;
-        // `!(s > 0)` also catches NaN: hold the first value.
-        #[allow(clippy::neg_cmp_op_on_partial_ord)]
-        if !(s > 0.0) {
-            return (self.values[0], [0.0; N]);
-        }
-        if s >= last as f64 {
-            return (self.values[last], [0.0; N]);
-        }
-        let j = s as usize;
-        let f = s - j as f64;
-        let a = &self.values[j];
-        let b = &self.values[j + 1];
-        let mut v = [0.0; N];
-        let mut d = [0.0; N];
-        for i in 0..N {
+        self.eval_prefix::<N>(t)
+    }
+
+    /// The first M components of the value and of the time derivative at t (as
+    /// [`SampledPath::eval`], without computing the rest).
+    #[inline(always)]
+    pub(crate) fn eval_prefix<const M: usize>(&self, t: f64) -> ([f64; M], [f64; M]) {
+        const { assert!(M <= N) };
+        let (j, f) = match self.locate(t) {
+            Ok(seg) => seg,
+            Err(held) => {
+                let mut v = [0.0; M];
+                v.copy_from_slice(&self.values[held][..M]);
+                return (v, [0.0; M]);
+            }
+        };
+        let (a, b) = (&self.values[j], &self.values[j + 1]);
+        let mut v = [0.0; M];
+        let mut d = [0.0; M];
+        for i in 0..M {
             let diff = b[i] - a[i];
             v[i] = a[i] + diff * f;
             d[i] = diff * self.inv_step;
         }
         (v, d)
+    }
+
+    /// The value at t only (as [`SampledPath::eval`], without the derivative).
+    #[inline(always)]
+    pub(crate) fn value(&self, t: f64) -> [f64; N] {
+        let (j, f) = match self.locate(t) {
+            Ok(seg) => seg,
+            Err(held) => return self.values[held],
+        };
+        let (a, b) = (&self.values[j], &self.values[j + 1]);
+        let mut v = [0.0; N];
+        for i in 0..N {
+            v[i] = a[i] + (b[i] - a[i]) * f;
+        }
+        v
+    }
+
+    /// Direct index of t's segment: `Ok((j, fraction))` inside the grid (then j + 1 is a
+    /// valid index), `Err(j)` for a held end value (before 0, NaN, or past the end).
+    #[inline(always)]
+    fn locate(&self, t: f64) -> Result<(usize, f64), usize> {
+        let s = t * self.inv_step;
+        // `!(s > 0)` also catches NaN: hold the first value.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        if !(s > 0.0) {
+            return Err(0);
+        }
+        if s >= self.last {
+            return Err(self.values.len() - 1);
+        }
+        // 0 < s < last < MAX_GRID_POINTS < 2³²: the u32 conversion is exact truncation (and
+        // cheaper than the saturating f64 → usize one).
+        let j = s as u32;
+        Ok((j as usize, s - f64::from(j)))
     }
 }
 

@@ -237,8 +237,8 @@ impl UncertaintySpec {
             self.grid_step,
             "disturbances.uncertainty.grid_step",
         )?;
-        let mut omega = [0.0; 8];
-        let mut phase = [0.0; 8];
+        let mut omega = [0.0; 6];
+        let mut phase = [0.0; 6];
         for i in 0..6 {
             let u: f64 = rng.random();
             omega[i] = self.lumped_omega_min + (self.lumped_omega_max - self.lumped_omega_min) * u;
@@ -263,10 +263,9 @@ impl UncertaintySpec {
             }
             values.push(x);
         }
-        let mut dmax = [0.0; 8];
-        dmax[..6].copy_from_slice(&self.lumped_max);
         Ok(LumpedUncertainty {
-            dmax,
+            dmax: self.lumped_max,
+            max_omega: omega.iter().fold(0.0, |m: f64, w| m.max(w.abs())),
             omega,
             phase,
             noise: SampledPath::new(self.grid_step, values),
@@ -277,9 +276,11 @@ impl UncertaintySpec {
 /// The realised lumped acceleration d_i(t) (a function of time only).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LumpedUncertainty {
-    dmax: [f64; 8],
-    omega: [f64; 8],
-    phase: [f64; 8],
+    dmax: [f64; 6],
+    omega: [f64; 6],
+    phase: [f64; 6],
+    /// max_i Ω_i, for the per-call bound on the tone phases.
+    max_omega: f64,
     noise: SampledPath<6>,
 }
 
@@ -287,14 +288,17 @@ impl LumpedUncertainty {
     /// d(t) = [d_u, d_v, d_w, d_p, d_q, d_r] (m/s², rad/s²).
     #[inline(always)]
     pub fn acceleration(&self, t: f64) -> Nu {
-        let (n, _) = self.noise.eval(t);
-        let mut arg = [0.0; 8];
-        for i in 0..8 {
+        let n = self.noise.value(t);
+        let mut arg = [0.0; 6];
+        for i in 0..6 {
             arg[i] = self.omega[i] * t + self.phase[i];
         }
-        let lo = fastmath::sin4([arg[0], arg[1], arg[2], arg[3]]);
-        let hi = fastmath::sin4([arg[4], arg[5], arg[6], arg[7]]);
-        let tone = [lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]];
+        // |Ω t + φ| ≤ Ω_max |t| + 2π (false for NaN t).
+        let tone = if t.abs() * self.max_omega <= fastmath::SIN_ARG_MAX - TAU {
+            fastmath::sin_lanes(arg)
+        } else {
+            fastmath::sin_std_lanes(arg)
+        };
         let mut d = [0.0; 6];
         for i in 0..6 {
             d[i] = self.dmax[i] * (0.5 * tone[i] + 0.5 * n[i]).clamp(-1.0, 1.0);
@@ -304,7 +308,7 @@ impl LumpedUncertainty {
 
     /// Tone frequencies Ω_i (rad/s).
     pub fn tone_frequencies(&self) -> [f64; 6] {
-        self.omega[..6].try_into().expect("six axes")
+        self.omega
     }
 
     /// The realised Ornstein–Uhlenbeck grid n_i(t_j).
@@ -320,5 +324,47 @@ impl Disturbance for LumpedUncertainty {
             acceleration: self.acceleration(t),
             ..Environment::CALM
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// d_i(t) with `f64::sin` and the grid read back by floor/fraction: the reference.
+    fn reference(l: &LumpedUncertainty, t: f64) -> [f64; 6] {
+        let v = l.noise.values();
+        let s = (t * (1.0 / l.noise.step())).clamp(0.0, (v.len() - 1) as f64);
+        let j = (s.floor() as usize).min(v.len() - 2);
+        let f = s - j as f64;
+        std::array::from_fn(|i| {
+            let n = v[j][i] + (v[j + 1][i] - v[j][i]) * f;
+            let tone = (l.omega[i] * t + l.phase[i]).sin();
+            l.dmax[i] * (0.5 * tone + 0.5 * n).clamp(-1.0, 1.0)
+        })
+    }
+
+    #[test]
+    fn fast_lumped_matches_reference() {
+        let spec = crate::DisturbanceSpec::preset(crate::Preset::Rough, 5).uncertainty;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let l = spec.realise_lumped(100.0, &mut rng).expect("valid");
+        let mut times: Vec<f64> = (0..20_000).map(|_| rng.random_range(-1.0..101.0)).collect();
+        times.extend([0.0, 100.0, 1e12, 1e15, -1e14]);
+        for t in times {
+            let (got, want) = (l.acceleration(t), reference(&l, t));
+            for i in 0..6 {
+                // Grid read back exactly; the sine within 1e-15 (and f64::sin itself past
+                // the fast kernel's range), scaled by d_max/2.
+                assert!(
+                    (got[i] - want[i]).abs() <= 1e-15 * spec.lumped_max[i],
+                    "axis {i}, t = {t}: {} vs {}",
+                    got[i],
+                    want[i]
+                );
+            }
+        }
+        assert!(l.acceleration(f64::NAN).iter().all(|d| d.is_nan()));
     }
 }

@@ -42,7 +42,7 @@ use crate::fastmath;
 use auv_core::{Disturbance, Environment, Tau, VehicleSnapshot};
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
-use std::f64::consts::TAU;
+use std::f64::consts::{LOG2_E, TAU};
 
 /// Largest accepted number of wave components.
 pub const MAX_COMPONENTS: usize = 10_000;
@@ -219,17 +219,19 @@ impl WaveSpec {
             }
         };
         let slope_amp: Vec<f64> = amp.iter().zip(&k).map(|(a, k)| a * k).collect();
-        let mut lanes = Vec::with_capacity(padded / LANES);
-        for c in 0..padded / LANES {
-            let r = c * LANES..(c + 1) * LANES;
-            lanes.push(Lane {
-                w: w_t[r.clone()].try_into().expect("lane width"),
-                kx: k_x[r.clone()].try_into().expect("lane width"),
-                k: k[r.clone()].try_into().expect("lane width"),
-                phase: phase[r.clone()].try_into().expect("lane width"),
-                slope_amp: slope_amp[r].try_into().expect("lane width"),
-            });
-        }
+        let lanes = (0..padded / LANES)
+            .map(|c| {
+                let r = c * LANES..(c + 1) * LANES;
+                let lane = |v: &[f64]| -> [f64; LANES] { v[r.clone()].try_into().expect("lane") };
+                Lane {
+                    w: lane(&w_t),
+                    kx: lane(&k_x),
+                    phase: lane(&phase),
+                    slope_amp: lane(&slope_amp),
+                    neg_k_log2e: lane(&k).map(|k| -(k * LOG2_E)),
+                }
+            })
+            .collect();
         Waves {
             components: m,
             omega: omega[..m].to_vec(),
@@ -238,6 +240,9 @@ impl WaveSpec {
             phase: phase[..m].to_vec(),
             dw,
             lanes,
+            max_w: w_t.iter().fold(0.0, |m, w| m.max(w.abs())),
+            max_kx: k_x.iter().fold(0.0, |m, k| m.max(k.abs())),
+            max_k_log2e: k.iter().fold(0.0, |m, k| m.max(k * LOG2_E)),
             cos_dir: cb,
             sin_dir: sb,
             force_xy: self.gain * rho * g * b * l * draft,
@@ -247,27 +252,49 @@ impl WaveSpec {
     }
 }
 
-const LANES: usize = 4;
+/// Components per [`Lane`]: one SSE2 register per constant. Two (rather than four) keeps the
+/// loop body's live values in the 16 registers (no spills) and wastes no padding for an even
+/// M; an odd M gets one zero-amplitude padding component.
+const LANES: usize = 2;
 
-/// Four components' constants, laid out for straight-line evaluation.
+/// [`LANES`] components' constants, laid out for straight-line (SIMD) evaluation; 16-byte
+/// aligned so the packed loads can be folded into the arithmetic.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(16))]
 struct Lane {
     w: [f64; LANES],
     kx: [f64; LANES],
-    k: [f64; LANES],
     phase: [f64; LANES],
     slope_amp: [f64; LANES],
+    /// −k_i·log₂e, for e^{−k_i z} = 2^{−k_i log₂e · z}.
+    neg_k_log2e: [f64; LANES],
 }
 
 impl Lane {
-    /// ϑ_j = w_j t − kx_j ξ + φ_j.
+    /// σ_j / e^{−k_j z} = A_j k_j sin ϑ_j, ϑ_j = w_j t − kx_j ξ + φ_j (the reference's
+    /// expression for ϑ, evaluated in the same order).
     #[inline(always)]
-    fn args(&self, t: f64, xi: f64) -> [f64; LANES] {
+    fn slopes(&self, t: f64, xi: f64) -> [f64; LANES] {
         let mut a = [0.0; LANES];
         for j in 0..LANES {
             a[j] = self.w[j] * t - self.kx[j] * xi + self.phase[j];
         }
-        a
+        let sn = fastmath::sin_lanes(a);
+        let mut s = [0.0; LANES];
+        for j in 0..LANES {
+            s[j] = self.slope_amp[j] * sn[j];
+        }
+        s
+    }
+
+    /// e^{−k_j depth}, 0 ≤ depth and k_j log₂e · depth ≤ 1020 (checked by the caller).
+    #[inline(always)]
+    fn attenuation(&self, depth: f64) -> [f64; LANES] {
+        let mut u = [0.0; LANES];
+        for j in 0..LANES {
+            u[j] = self.neg_k_log2e[j] * depth;
+        }
+        fastmath::exp2_neg_lanes(u)
     }
 }
 
@@ -281,6 +308,11 @@ pub struct Waves {
     phase: Vec<f64>,
     dw: f64,
     lanes: Vec<Lane>,
+    /// max_i |w_i| and max_i |kx_i|, for the per-call bound on the phases.
+    max_w: f64,
+    max_kx: f64,
+    /// max_i k_i log₂e, for the per-call range check of the attenuation.
+    max_k_log2e: f64,
     cos_dir: f64,
     sin_dir: f64,
     force_xy: f64,
@@ -337,33 +369,57 @@ impl Waves {
     #[inline(always)]
     fn slope_sums(&self, t: f64, x: f64, y: f64, z: f64) -> (f64, f64) {
         let xi = x * self.cos_dir + y * self.sin_dir;
+        // The fast kernels' ranges, checked once per call: every phase |ϑ_i| ≤ max|w| |t| +
+        // max|kx| |ξ| + 2π within the sine's, and with attenuation k_i log₂e · depth ≤ 1020
+        // (deeper than ~240 m for the paper's sea). Both are false for NaN input.
+        let in_range = t.abs() * self.max_w + xi.abs() * self.max_kx <= fastmath::SIN_ARG_MAX - TAU
+            && (!self.depth_attenuation || z * self.max_k_log2e <= -fastmath::EXP2_ARG_MIN);
+        if !in_range {
+            return self.slope_sums_std(t, xi, z);
+        }
         let mut s1 = [0.0; LANES];
         let mut s2 = [0.0; LANES];
         if self.depth_attenuation {
             let depth = z.max(0.0);
             for lane in &self.lanes {
-                let sn = fastmath::sin4(lane.args(t, xi));
-                let mut e = [0.0; LANES];
+                let sl = lane.slopes(t, xi);
+                let e = lane.attenuation(depth);
                 for j in 0..LANES {
-                    e[j] = fastmath::exp_neg(-lane.k[j] * depth);
-                }
-                for j in 0..LANES {
-                    let s = lane.slope_amp[j] * sn[j] * e[j];
+                    let s = sl[j] * e[j];
                     s1[j] += s;
                     s2[j] += s * s;
                 }
             }
         } else {
             for lane in &self.lanes {
-                let sn = fastmath::sin4(lane.args(t, xi));
+                let sl = lane.slopes(t, xi);
                 for j in 0..LANES {
-                    let s = lane.slope_amp[j] * sn[j];
-                    s1[j] += s;
-                    s2[j] += s * s;
+                    s1[j] += sl[j];
+                    s2[j] += sl[j] * sl[j];
                 }
             }
         }
         (s1.iter().sum(), s2.iter().sum())
+    }
+
+    /// [`Waves::slope_sums`] with `f64::sin`/`f64::exp`, for phases beyond the fast kernel's
+    /// range (or NaN input): the straightforward evaluation of eq. (5).
+    #[cold]
+    #[inline(never)]
+    fn slope_sums_std(&self, t: f64, xi: f64, z: f64) -> (f64, f64) {
+        let (mut s1, mut s2) = (0.0, 0.0);
+        for lane in &self.lanes {
+            for j in 0..LANES {
+                let arg = lane.w[j] * t - lane.kx[j] * xi + lane.phase[j];
+                let mut s = lane.slope_amp[j] * arg.sin();
+                if self.depth_attenuation {
+                    s *= (lane.neg_k_log2e[j] * z.max(0.0)).exp2();
+                }
+                s1 += s;
+                s2 += s * s;
+            }
+        }
+        (s1, s2)
     }
 
     /// Wave slope Σσ_i (rad) felt by the vehicle (eq. 5, with attenuation if enabled).
