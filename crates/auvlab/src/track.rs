@@ -1,10 +1,257 @@
-//! `auvlab track` (placeholder while the closed loop lands).
+//! `auvlab track`: a controller tracking one of the paper's references in closed loop.
+//!
+//! Writes `DIR/trajectory.csv` (one row per step: t, η_d, η, ν, τ, saturated) and
+//! `DIR/summary.json` (settings and every metric: the cost of eq. 58, ISE, IAE, Mp, effort,
+//! chattering, RMS and peak errors after 5 s, saturation fraction, divergence), both
+//! atomically, and prints a short summary. Definitions: `docs/experiments.md`.
+
+use crate::InputError;
+use crate::simulate::{fmt_f64, write_atomically};
+use anyhow::Context;
+use auv_core::{DOF_NAMES, NoDisturbance, Tau};
+use auv_dynamics::Remus;
+use disturbances::{DisturbanceConfig, Preset};
+use experiments::closed_loop::DEFAULT_STEP;
+use experiments::controllers;
+use experiments::{
+    ClosedLoopSettings, DEFAULT_TAU_MAX, DisturbanceSampling, RunResult, TraceRecorder, Trajectory,
+    run_closed_loop,
+};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// Disturbance sampling on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SamplingArg {
+    /// Evaluated once per step and held (default).
+    Held,
+    /// Evaluated at each RK4 stage.
+    Stage,
+}
 
 /// Arguments of `auvlab track`.
 #[derive(Debug, clap::Args)]
-pub struct TrackArgs {}
+pub struct TrackArgs {
+    /// Controller: ctc (exact-model computed torque, the yardstick).
+    #[arg(long, value_name = "NAME")]
+    pub controller: String,
+    /// Reference trajectory: paper (eq. 59-61), straight (Fig. 7), spiral (eq. 62-63).
+    #[arg(long, value_name = "NAME")]
+    pub trajectory: String,
+    /// Disturbance preset (none, calm, paper, rough). Without it no disturbance acts and the
+    /// plant is the nominal vehicle.
+    #[arg(long, value_name = "PRESET")]
+    pub disturbances: Option<Preset>,
+    /// Disturbance seed.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub seed: u64,
+    /// Controller parameters (TOML table; ctc: `omega = 5.0`). Default: the controller's.
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+    /// Vehicle file (TOML, Prestero's names). Default: the embedded Prestero REMUS 100.
+    #[arg(long, value_name = "FILE.toml")]
+    pub vehicle: Option<PathBuf>,
+    /// Output directory for trajectory.csv and summary.json.
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    pub out: PathBuf,
+    /// Control and integration step (s).
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_STEP)]
+    pub step: f64,
+    /// Duration (s). Default: the trajectory's (20 s; spiral one lap, 52.36 s).
+    #[arg(long, value_name = "T")]
+    pub duration: Option<f64>,
+    /// Per-axis force limits X,Y,Z,K,M,N (N, N m; "inf" for none).
+    /// Default: 300,8000,1000,10,200,200.
+    #[arg(long, value_name = "X,Y,Z,K,M,N", value_delimiter = ',')]
+    pub tau_max: Option<Vec<f64>>,
+    /// Disturbance sampling within a step.
+    #[arg(long, value_enum, default_value_t = SamplingArg::Held)]
+    pub sampling: SamplingArg,
+}
+
+/// The settings recorded in summary.json.
+#[derive(Debug, Serialize)]
+struct Settings<'a> {
+    controller: &'a str,
+    trajectory: &'a str,
+    disturbances: &'a str,
+    seed: u64,
+    step: f64,
+    duration: f64,
+    /// Infinite limits are written as null.
+    tau_max: [f64; 6],
+    params: Option<serde_json::Value>,
+    params_file: Option<String>,
+    vehicle: Option<String>,
+    sampling: DisturbanceSampling,
+    prefilter_tau: f64,
+    initial_eta: [f64; 6],
+    initial_nu: [f64; 6],
+}
+
+#[derive(Debug, Serialize)]
+struct Summary<'a> {
+    #[serde(flatten)]
+    settings: Settings<'a>,
+    #[serde(flatten)]
+    result: &'a RunResult,
+}
+
+fn read_table(path: &Path) -> anyhow::Result<toml::Table> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError::from_display(format!("cannot read {}: {e}", path.display())))?;
+    toml::from_str(&text).map_err(|e| InputError::from_display(format!("{}: {e}", path.display())))
+}
 
 /// Runs `auvlab track`.
-pub fn run(_args: TrackArgs) -> anyhow::Result<()> {
-    anyhow::bail!("auvlab track is not built yet")
+pub fn run(args: TrackArgs) -> anyhow::Result<()> {
+    let trajectory = Trajectory::by_name(&args.trajectory).map_err(InputError::from_display)?;
+    let nominal = match &args.vehicle {
+        None => Remus::prestero(),
+        Some(p) => auv_dynamics::RemusParams::from_file(p)
+            .and_then(Remus::new)
+            .map_err(InputError::from_display)?,
+    };
+    let tau_max = match &args.tau_max {
+        None => DEFAULT_TAU_MAX,
+        Some(v) if v.len() == 6 => Tau::from_iterator(v.iter().copied()),
+        Some(v) => {
+            return Err(InputError::from_display(format!(
+                "--tau-max needs 6 comma-separated values X,Y,Z,K,M,N, got {}",
+                v.len()
+            )));
+        }
+    };
+    let mut settings = ClosedLoopSettings::for_trajectory(&trajectory);
+    settings.step = args.step;
+    if let Some(d) = args.duration {
+        settings.duration = d;
+    }
+    settings.sampling = match args.sampling {
+        SamplingArg::Held => DisturbanceSampling::HeldPerStep,
+        SamplingArg::Stage => DisturbanceSampling::PerStage,
+    };
+    settings.steps().map_err(InputError::from_display)?;
+    let params = args.params.as_deref().map(read_table).transpose()?;
+    let mut controller = controllers::build(
+        &args.controller,
+        params.as_ref(),
+        &nominal,
+        settings.step,
+        tau_max,
+    )
+    .map_err(InputError::from_display)?;
+    let preset = args.disturbances.unwrap_or(Preset::None);
+    let mut trace = TraceRecorder::default();
+    let result = if args.disturbances.is_some() {
+        let run = DisturbanceConfig::from_preset(preset, args.seed)
+            .resolve()
+            .and_then(|s| s.realise(nominal.params(), settings.duration + 1.0))
+            .map_err(InputError::from_display)?;
+        // The plant carries the run's parametric uncertainty; the controller keeps nominal.
+        let plant = Remus::new(run.plant.clone()).map_err(InputError::from_display)?;
+        run_closed_loop(
+            &plant,
+            &run.disturbance,
+            controller.as_mut(),
+            &trajectory,
+            &settings,
+            &mut trace,
+        )
+    } else {
+        run_closed_loop(
+            &nominal,
+            &NoDisturbance,
+            controller.as_mut(),
+            &trajectory,
+            &settings,
+            &mut trace,
+        )
+    }
+    .map_err(InputError::from_display)?;
+
+    let prefilter_tau = match trajectory {
+        Trajectory::Paper(r) => r.prefilter.tau(),
+        Trajectory::Straight(r) => r.prefilter.tau(),
+        Trajectory::Spiral(r) => r.prefilter.tau(),
+    };
+    let summary = Summary {
+        settings: Settings {
+            controller: &args.controller,
+            trajectory: &args.trajectory,
+            disturbances: preset.name(),
+            seed: args.seed,
+            step: settings.step,
+            duration: settings.duration,
+            tau_max: std::array::from_fn(|j| tau_max[j]),
+            params: params
+                .as_ref()
+                .map(serde_json::to_value)
+                .transpose()
+                .context("controller parameters are not representable as JSON")?,
+            params_file: args.params.as_ref().map(|p| p.display().to_string()),
+            vehicle: args.vehicle.as_ref().map(|p| p.display().to_string()),
+            sampling: settings.sampling,
+            prefilter_tau,
+            initial_eta: std::array::from_fn(|j| settings.initial.eta[j]),
+            initial_nu: std::array::from_fn(|j| settings.initial.nu[j]),
+        },
+        result: &result,
+    };
+    let json = serde_json::to_string_pretty(&summary)?;
+    let csv_path = args.out.join("trajectory.csv");
+    let json_path = args.out.join("summary.json");
+    write_atomically(&csv_path, trace.to_csv(fmt_f64).as_bytes())
+        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    write_atomically(&json_path, json.as_bytes())
+        .with_context(|| format!("cannot write {}", json_path.display()))?;
+
+    let m = &result.metrics;
+    println!(
+        "{} on {} (disturbances {}, seed {}): J = {:.4}  [ISE {:.4}, IAE {:.4}, Mp {:.2} %]  {} steps, {:.2} ms",
+        args.controller,
+        args.trajectory,
+        preset.name(),
+        args.seed,
+        m.cost,
+        m.ise,
+        m.iae,
+        m.mp,
+        result.steps,
+        result.wall_time_s * 1e3
+    );
+    let per_dof = |v: &[f64; 6]| {
+        DOF_NAMES
+            .iter()
+            .zip(v)
+            .map(|(n, x)| format!("{n} {x:.3e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    println!(
+        "  rms error after {} s: {}",
+        m.settle_time,
+        per_dof(&m.rms_error)
+    );
+    println!(
+        "  peak error after {} s: {}",
+        m.settle_time,
+        per_dof(&m.peak_error)
+    );
+    println!(
+        "  effort {:.4e}, chattering {:.4e}, saturated {:.1} % of steps",
+        m.effort,
+        m.chattering,
+        100.0 * m.saturation_fraction
+    );
+    println!("  wrote {} and {}", csv_path.display(), json_path.display());
+    if result.diverged {
+        anyhow::bail!(
+            "the closed loop left the envelope at t = {} s: {} (cost J_fail = {}; outputs written)",
+            result.t_end,
+            result.reason.as_deref().unwrap_or("unknown"),
+            m.cost
+        );
+    }
+    Ok(())
 }

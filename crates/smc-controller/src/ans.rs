@@ -360,28 +360,6 @@ impl Attitude {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use auv_core::Nu;
-
-    #[test]
-    fn j_dot_nu_matches_the_kinematics_crate() {
-        for &(phi, theta, psi) in &[(0.3, -0.4, 0.8), (1.0, 0.78, -2.0), (-2.5, 1.2, 3.0)] {
-            let eta = Eta::new(1.0, 2.0, 3.0, phi, theta, psi);
-            let nu = Nu::new(1.2, -0.3, 0.2, 0.4, -0.5, 0.3);
-            let att = Attitude::new(phi, theta, psi);
-            let (v, w) = (
-                Vec3::new(nu[0], nu[1], nu[2]),
-                Vec3::new(nu[3], nu[4], nu[5]),
-            );
-            let got = att.j_dot_nu(&v, &w, &(att.t * w));
-            let want = auv_dynamics::kinematics::j_dot(&eta, &nu) * nu;
-            assert!((got - want).amax() < 1e-12, "{got:?} vs {want:?}");
-        }
-    }
-}
-
 impl Controller for AnsController {
     fn name(&self) -> &str {
         "ans"
@@ -399,6 +377,8 @@ impl Controller for AnsController {
         self.last = AnsDiagnostics::default();
     }
 
+    // The law is written per DOF j, indexing several parallel arrays as the equations do.
+    #[allow(clippy::needless_range_loop)]
     fn control(&mut self, t: f64, m: &Measurement, reference: &dyn Reference) -> ControlOutput {
         let st = &self.settings;
         let dt = st.period;
@@ -526,6 +506,28 @@ impl Controller for AnsController {
         ControlOutput {
             input: ControlInput::Generalized(tau),
             saturated,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use auv_core::Nu;
+
+    #[test]
+    fn j_dot_nu_matches_the_kinematics_crate() {
+        for &(phi, theta, psi) in &[(0.3, -0.4, 0.8), (1.0, 0.78, -2.0), (-2.5, 1.2, 3.0)] {
+            let eta = Eta::new(1.0, 2.0, 3.0, phi, theta, psi);
+            let nu = Nu::new(1.2, -0.3, 0.2, 0.4, -0.5, 0.3);
+            let att = Attitude::new(phi, theta, psi);
+            let (v, w) = (
+                Vec3::new(nu[0], nu[1], nu[2]),
+                Vec3::new(nu[3], nu[4], nu[5]),
+            );
+            let got = att.j_dot_nu(&v, &w, &(att.t * w));
+            let want = auv_dynamics::kinematics::j_dot(&eta, &nu) * nu;
+            assert!((got - want).amax() < 1e-12, "{got:?} vs {want:?}");
         }
     }
 }

@@ -125,7 +125,7 @@ impl Default for AnsParams {
         };
         let rot = DofParams {
             c: 2.0,
-            a: 20.0,
+            a: 5.0,
             h: 0.5,
             k: 2.0,
             b: 2.0,

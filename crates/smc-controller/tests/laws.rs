@@ -1,9 +1,7 @@
 //! The control laws on scalar plants (controllers spec §1.12, T2) and the controller's
 //! saturation and anti-windup (T6).
 
-use auv_core::{
-    ControlInput, Controller, Eta, Measurement, Nu, Reference, ReferencePoint, Tau,
-};
+use auv_core::{ControlInput, Controller, Eta, Measurement, Nu, Reference, ReferencePoint, Tau};
 use auv_dynamics::Remus;
 use smc_controller::gains::{GainFormula, N2_COEFFICIENT_PROOF, n1, n2, sgn, st_gains};
 use smc_controller::{AnsController, AnsParams, AnsSettings};
@@ -24,7 +22,11 @@ fn super_twisting_run(dt: f64, sign_smc: bool) -> (f64, f64) {
             sup = sup.max(s.abs());
         }
         // ṡ = ẍ + ẋ = u + f + ẋ; choose u = −ẋ + Q so that ṡ = Q + f.
-        let q = if sign_smc { -g.k1 * sgn(s) } else { -g.k1 * n1(s) + beta };
+        let q = if sign_smc {
+            -g.k1 * sgn(s)
+        } else {
+            -g.k1 * n1(s) + beta
+        };
         let u = -xd + q;
         if !sign_smc {
             beta -= dt * g.k2 * n2(s, N2_COEFFICIENT_PROOF);
@@ -49,7 +51,10 @@ fn super_twisting_reaches_second_order_sliding() {
     let (s2, _) = super_twisting_run(5e-4, false);
     assert!(s1 < 1e-3, "sup |s| = {s1:e}");
     let ratio = s1 / s2;
-    assert!((3.0..5.5).contains(&ratio), "ratio {ratio} ({s1:e} / {s2:e})");
+    assert!(
+        (3.0..5.5).contains(&ratio),
+        "ratio {ratio} ({s1:e} / {s2:e})"
+    );
 }
 
 /// The super-twisting control is continuous: it chatters far less than a sign-function SMC of
@@ -58,14 +63,21 @@ fn super_twisting_reaches_second_order_sliding() {
 fn super_twisting_chatters_less_than_sign_smc() {
     let (_, tv_st) = super_twisting_run(1e-3, false);
     let (s_sign, tv_sign) = super_twisting_run(1e-3, true);
-    assert!(tv_st * 20.0 < tv_sign, "total variation: super-twisting {tv_st}, sign {tv_sign}");
+    assert!(
+        tv_st * 20.0 < tv_sign,
+        "total variation: super-twisting {tv_st}, sign {tv_sign}"
+    );
     assert!(s_sign > 0.0);
 }
 
 struct Hold(Eta);
 impl Reference for Hold {
     fn at(&self, _t: f64) -> ReferencePoint {
-        ReferencePoint { eta: self.0, eta_dot: Eta::zeros(), eta_ddot: Eta::zeros() }
+        ReferencePoint {
+            eta: self.0,
+            eta_dot: Eta::zeros(),
+            eta_ddot: Eta::zeros(),
+        }
     }
     fn duration(&self) -> f64 {
         1.0
@@ -81,21 +93,39 @@ impl Reference for Hold {
 fn saturation_preserves_direction_and_freezes_adaptation() {
     let model = Remus::prestero();
     let tau_max = Tau::new(300.0, 300.0, 300.0, 10.0, 30.0, 30.0);
-    let mut c = AnsController::new(AnsParams::default(), AnsSettings::new(0.01, tau_max), &model).unwrap();
+    let mut c = AnsController::new(
+        AnsParams::default(),
+        AnsSettings::new(0.01, tau_max),
+        &model,
+    )
+    .unwrap();
     let far = Hold(Eta::new(100.0, 0.0, 0.0, 0.0, 0.0, 0.0));
-    let m = Measurement { eta: Eta::zeros(), nu: Nu::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0) };
+    let m = Measurement {
+        eta: Eta::zeros(),
+        nu: Nu::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
     let out = c.control(0.0, &m, &far);
     assert!(out.saturated);
-    let ControlInput::Generalized(tau) = out.input else { panic!("generalised force expected") };
+    let ControlInput::Generalized(tau) = out.input else {
+        panic!("generalised force expected")
+    };
     let rho = c.diagnostics().rho;
     assert!(rho > 1.0);
-    let worst = (0..6).map(|i| tau[i].abs() / tau_max[i]).fold(0.0, f64::max);
-    assert!((worst - 1.0).abs() < 1e-12, "the binding axis sits on its limit: {worst}");
+    let worst = (0..6)
+        .map(|i| tau[i].abs() / tau_max[i])
+        .fold(0.0, f64::max);
+    assert!(
+        (worst - 1.0).abs() < 1e-12,
+        "the binding axis sits on its limit: {worst}"
+    );
     assert_eq!(c.diagnostics().beta, [0.0; 6]);
     assert!(c.network(0).weights().iter().all(|w| *w == 0.0));
     // Near the reference nothing saturates, and the states start to move.
     let near = Hold(Eta::new(0.05, 0.0, 0.0, 0.0, 0.0, 0.0));
-    let at_rest = Measurement { eta: Eta::zeros(), nu: Nu::zeros() };
+    let at_rest = Measurement {
+        eta: Eta::zeros(),
+        nu: Nu::zeros(),
+    };
     let out = c.control(0.01, &at_rest, &near);
     assert!(!out.saturated);
     assert!(c.diagnostics().beta.iter().any(|b| *b != 0.0));
@@ -108,10 +138,16 @@ fn bad_settings_name_the_field() {
     let model = Remus::prestero();
     let mut s = AnsSettings::new(0.01, Tau::repeat(100.0));
     s.tau_max[2] = -1.0;
-    let e = AnsController::new(AnsParams::default(), s, &model).unwrap_err().to_string();
-    assert!(e.contains("tau_max[2]"), "{e}");
-    let e = AnsController::new(AnsParams::default(), AnsSettings::new(0.0, Tau::repeat(1.0)), &model)
+    let e = AnsController::new(AnsParams::default(), s, &model)
         .unwrap_err()
         .to_string();
+    assert!(e.contains("tau_max[2]"), "{e}");
+    let e = AnsController::new(
+        AnsParams::default(),
+        AnsSettings::new(0.0, Tau::repeat(1.0)),
+        &model,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("period"), "{e}");
 }

@@ -1,0 +1,401 @@
+//! The closed loop: plant + disturbance + controller + reference at a fixed step.
+//!
+//! Per step k (t_k = k·h, k = 0..N, N = ⌊T/h⌋):
+//!
+//! 1. measure (η, ν) from the quaternion state (φ, ψ unwrapped against the previous step);
+//! 2. e_k = η_d(t_k) − η (angles wrapped) into the online [`MetricsAccumulator`]; stop if
+//!    ‖e_pos‖ > 100 m; hand a [`TraceRow`] to the [`Observer`];
+//! 3. (k < N) the controller's output τ_k, held over [t_k, t_k+1] (zero-order hold); a
+//!    non-finite τ stops the run;
+//! 4. one RK4 step of the [`QuaternionForm`] under the disturbance ([`DisturbanceSampling`]);
+//!    stop if the state is non-finite or |θ| ≥ 85°.
+//!
+//! A stopped run (controllers spec §1.7) returns the finite penalty
+//! J_fail = 1e5·(1 + (T − t_fail)/T) as its cost, `diverged = true` and the reason; the
+//! metrics of the samples taken so far are kept (`tracking_cost` is eq. 58 over them).
+//! An optimiser never sees NaN.
+
+use crate::ExperimentError;
+use crate::metrics::{DEFAULT_SETTLE_TIME, Metrics, MetricsAccumulator};
+use auv_core::{
+    ControlInput, Controller, Disturbance, Disturbed, Environment, Measurement, Reference,
+    ReferencePoint, Rk4, Tau, VehicleDynamics, VehicleSnapshot, tracking_error,
+};
+use auv_dynamics::forms::Vec13;
+use auv_dynamics::{QuaternionForm, Remus, VehicleState};
+use serde::Serialize;
+
+/// The trajectory names, re-exported for examples and docs.
+pub const TRAJECTORY_NAMES_FOR_DOCS: [&str; 3] = crate::reference::TRAJECTORY_NAMES;
+
+/// Default control and integration step (s).
+pub const DEFAULT_STEP: f64 = 0.01;
+/// Failure envelope in pitch (controllers spec §1.7, §2.4): 85°.
+pub const FAIL_PITCH: f64 = 85.0 * std::f64::consts::PI / 180.0;
+/// Failure envelope in position error (controllers spec §1.7): 100 m.
+pub const FAIL_POSITION_ERROR: f64 = 100.0;
+/// Scale of the failure penalty J_fail = 1e5·(1 + (T − t_fail)/T) (spec §1.7).
+pub const FAIL_COST_SCALE: f64 = 1e5;
+
+/// How the disturbance is sampled within an RK4 step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DisturbanceSampling {
+    /// Evaluated at each of RK4's four stages (t, state of the stage): the disturbance is a
+    /// pure function of (t, state), so this is RK4 applied to the disturbed vector field.
+    PerStage,
+    /// Evaluated once at (t_k, x_k) and held over the step (zero-order hold, the spec §0
+    /// rule for stochastic parts): one evaluation instead of four. The default: on the
+    /// `paper` preset it changes the cost by far less than the seed-to-seed spread and is
+    /// faster (figures in `docs/experiments.md`).
+    #[default]
+    HeldPerStep,
+}
+
+/// Settings of one closed-loop run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosedLoopSettings {
+    /// Control and integration step h (s); the controller's period must equal it.
+    pub step: f64,
+    /// Duration T (s), ≥ h; the run takes ⌊T/h⌋ steps.
+    pub duration: f64,
+    /// Initial state (η(0), ν(0)).
+    pub initial: VehicleState,
+    /// Disturbance sampling within a step.
+    pub sampling: DisturbanceSampling,
+    /// Settling time of the RMS and peak errors (s).
+    pub settle_time: f64,
+}
+
+impl ClosedLoopSettings {
+    /// Defaults for a trajectory: h = 10 ms, T = its duration, its default initial state,
+    /// held disturbance, 5-s settling time.
+    pub fn for_trajectory(trajectory: &crate::Trajectory) -> Self {
+        Self {
+            step: DEFAULT_STEP,
+            duration: trajectory.duration(),
+            initial: trajectory.initial_state(),
+            sampling: DisturbanceSampling::default(),
+            settle_time: DEFAULT_SETTLE_TIME,
+        }
+    }
+
+    /// Validates and returns the number of steps N.
+    pub fn steps(&self) -> Result<usize, ExperimentError> {
+        let (h, t) = (self.step, self.duration);
+        if !(h.is_finite() && h > 0.0) {
+            return Err(ExperimentError::invalid(
+                "step",
+                h,
+                "must be finite and > 0 (s)",
+            ));
+        }
+        if !(t.is_finite() && t >= h) {
+            return Err(ExperimentError::invalid(
+                "duration",
+                t,
+                format!("must be finite and >= step ({h} s)"),
+            ));
+        }
+        let n = (t / h + 1e-9).floor();
+        if n > 1e9 {
+            return Err(ExperimentError::invalid(
+                "duration",
+                t,
+                "more than 1e9 steps: use a larger step",
+            ));
+        }
+        if !self.initial.is_finite() {
+            return Err(ExperimentError::invalid(
+                "initial",
+                f64::NAN,
+                "the initial state must be finite",
+            ));
+        }
+        if self.initial.eta[4].abs() >= FAIL_PITCH {
+            return Err(ExperimentError::invalid(
+                "initial.theta",
+                self.initial.eta[4],
+                format!("must be inside the pitch envelope |theta| < {FAIL_PITCH} rad (85 deg)"),
+            ));
+        }
+        Ok(n as usize)
+    }
+}
+
+/// One sample of a run, as an [`Observer`] sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TraceRow {
+    /// t_k (s).
+    pub t: f64,
+    /// The reference at t_k.
+    pub reference: ReferencePoint,
+    /// The measured state at t_k (φ, ψ unwrapped).
+    pub state: VehicleState,
+    /// The body-frame force held over [t_k, t_k+1] (the last row repeats the last input).
+    pub tau: Tau,
+    /// Whether the controller saturated τ_k.
+    pub saturated: bool,
+}
+
+/// Receives every sample of a run. `()` ignores them at no cost.
+pub trait Observer {
+    /// Called once per sample t_0 … t_N.
+    fn observe(&mut self, row: &TraceRow);
+}
+
+impl Observer for () {
+    #[inline(always)]
+    fn observe(&mut self, _row: &TraceRow) {}
+}
+
+/// Collects every [`TraceRow`] (for CSV output).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TraceRecorder {
+    /// The rows, in time order.
+    pub rows: Vec<TraceRow>,
+}
+
+impl Observer for TraceRecorder {
+    fn observe(&mut self, row: &TraceRow) {
+        self.rows.push(*row);
+    }
+}
+
+impl TraceRecorder {
+    /// CSV header of [`TraceRecorder::to_csv`] (SI units, radians; τ in the body frame).
+    pub const HEADER: &'static str = "t,x_ref,y_ref,z_ref,phi_ref,theta_ref,psi_ref,x,y,z,phi,theta,psi,u,v,w,p,q,r,tau_x,tau_y,tau_z,tau_k,tau_m,tau_n,saturated";
+
+    /// The rows as CSV text with [`TraceRecorder::HEADER`]; numbers formatted by `fmt`.
+    pub fn to_csv(&self, fmt: impl Fn(f64) -> String) -> String {
+        let mut s = String::with_capacity(64 + self.rows.len() * 420);
+        s.push_str(Self::HEADER);
+        s.push('\n');
+        for r in &self.rows {
+            s.push_str(&fmt((r.t * 1e9).round() / 1e9));
+            let values = r
+                .reference
+                .eta
+                .iter()
+                .chain(r.state.eta.iter())
+                .chain(r.state.nu.iter())
+                .chain(r.tau.iter());
+            for v in values {
+                s.push(',');
+                s.push_str(&fmt(*v));
+            }
+            s.push_str(if r.saturated { ",1\n" } else { ",0\n" });
+        }
+        s
+    }
+}
+
+/// The outcome of one run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunResult {
+    /// The metrics; `metrics.cost` is eq. (58) for a complete run and J_fail for a run that
+    /// stopped early.
+    #[serde(flatten)]
+    pub metrics: Metrics,
+    /// Eq. (58) over the samples taken (equal to `metrics.cost` for a complete run).
+    pub tracking_cost: f64,
+    /// `true` when the run left the envelope (spec §1.7).
+    pub diverged: bool,
+    /// Why it stopped, when it did.
+    pub reason: Option<String>,
+    /// Time of the last sample (s): T for a complete run, t_fail otherwise.
+    pub t_end: f64,
+    /// Integration steps taken.
+    pub steps: usize,
+    /// Wall-clock time of the run (s).
+    pub wall_time_s: f64,
+}
+
+impl RunResult {
+    /// The cost an optimiser sees: eq. (58), or J_fail.
+    pub fn cost(&self) -> f64 {
+        self.metrics.cost
+    }
+}
+
+/// A disturbance frozen at one environment (the held sampling mode).
+struct Held(Environment);
+
+impl Disturbance for Held {
+    #[inline(always)]
+    fn environment(&self, _t: f64, _v: &VehicleSnapshot) -> Environment {
+        self.0
+    }
+}
+
+/// The reference with its point at the current step already evaluated: the loop needs
+/// η_d(t_k) for the metrics and the controller asks for the same point, so it is computed
+/// once; any other time (an MPC's preview) goes to the reference itself.
+struct Evaluated<'a> {
+    inner: &'a dyn Reference,
+    t: f64,
+    point: ReferencePoint,
+}
+
+impl Reference for Evaluated<'_> {
+    #[inline]
+    fn at(&self, t: f64) -> ReferencePoint {
+        if t == self.t {
+            self.point
+        } else {
+            self.inner.at(t)
+        }
+    }
+    fn duration(&self) -> f64 {
+        self.inner.duration()
+    }
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+}
+
+/// The penalty of spec §1.7 for a run of nominal duration `duration` stopped at `t_fail`.
+pub fn failure_cost(duration: f64, t_fail: f64) -> f64 {
+    FAIL_COST_SCALE * (1.0 + ((duration - t_fail) / duration).clamp(0.0, 1.0))
+}
+
+/// Runs the closed loop (module docs). `plant` is the simulated vehicle (possibly perturbed,
+/// its own input limits apply after the controller's); the controller keeps whatever model
+/// it was built with. Errors are bad settings only (including a controller period ≠ step);
+/// a run that diverges is an `Ok` with `diverged = true`.
+pub fn run_closed_loop<D, C, O>(
+    plant: &Remus,
+    disturbance: &D,
+    controller: &mut C,
+    reference: &dyn Reference,
+    settings: &ClosedLoopSettings,
+    observer: &mut O,
+) -> Result<RunResult, ExperimentError>
+where
+    D: Disturbance + ?Sized,
+    C: Controller + ?Sized,
+    O: Observer + ?Sized,
+{
+    let start = std::time::Instant::now();
+    let n = settings.steps()?;
+    let h = settings.step;
+    let period = controller.period();
+    if (period - h).abs() > 1e-9 * h || period.is_nan() {
+        return Err(ExperimentError::invalid(
+            "controller period",
+            period,
+            format!("must equal the step ({h} s)"),
+        ));
+    }
+    let rk4 = Rk4::new(h).map_err(|e| ExperimentError::invalid("step", h, e.to_string()))?;
+    let mut acc = MetricsAccumulator::new(h, settings.settle_time)?;
+    let form = QuaternionForm(plant);
+    let sin_limit = FAIL_PITCH.sin();
+    let mut x: Vec13 = settings.initial.to_quaternion_vector();
+    let mut state = settings.initial;
+    let mut tau = Tau::zeros();
+    let mut saturated = false;
+    let mut stop: Option<(f64, String)> = None;
+    let mut steps = 0;
+    for k in 0..=n {
+        let t = k as f64 * h;
+        if k > 0 {
+            state = VehicleState::from_quaternion_vector(&x, Some(&state));
+        }
+        let r = reference.at(t);
+        let e = tracking_error(&r.eta, &state.eta);
+        let pos_err = e.fixed_rows::<3>(0).norm();
+        if pos_err > FAIL_POSITION_ERROR {
+            stop = Some((
+                t,
+                format!("position error {pos_err:.3} m exceeds {FAIL_POSITION_ERROR} m"),
+            ));
+            break;
+        }
+        acc.push_error(&e);
+        if k == n {
+            observer.observe(&TraceRow {
+                t,
+                reference: r,
+                state,
+                tau,
+                saturated,
+            });
+            break;
+        }
+        let measured = Measurement {
+            eta: state.eta,
+            nu: state.nu,
+        };
+        let evaluated = Evaluated {
+            inner: reference,
+            t,
+            point: r,
+        };
+        let out = controller.control(t, &measured, &evaluated);
+        let applied = plant.control_force(&out.input, state.nu[0]);
+        if !applied.iter().all(|v| v.is_finite()) {
+            stop = Some((t, "the controller returned a non-finite input".into()));
+            break;
+        }
+        tau = applied;
+        saturated = out.saturated;
+        observer.observe(&TraceRow {
+            t,
+            reference: r,
+            state,
+            tau,
+            saturated,
+        });
+        acc.push_control(&tau, saturated);
+        let input = match out.input {
+            ControlInput::Generalized(_) => ControlInput::Generalized(tau),
+            actuators => actuators,
+        };
+        x = match settings.sampling {
+            DisturbanceSampling::PerStage => {
+                rk4.step(&Disturbed::new(&form, disturbance), t, &x, &input)
+            }
+            DisturbanceSampling::HeldPerStep => {
+                let env = disturbance.environment(t, &form.snapshot(&x));
+                rk4.step(&Disturbed::new(&form, &Held(env)), t, &x, &input)
+            }
+        };
+        steps += 1;
+        let t_next = (k + 1) as f64 * h;
+        if !x.iter().all(|v| v.is_finite()) {
+            stop = Some((t_next, "the vehicle state became non-finite".into()));
+            break;
+        }
+        // −sin θ = R₃₁ = 2(ε₁ε₃ − ηε₂).
+        let sin_theta = -2.0 * (x[10] * x[12] - x[9] * x[11]);
+        if sin_theta.abs() >= sin_limit {
+            stop = Some((
+                t_next,
+                format!(
+                    "pitch |theta| = {:.2} deg reached the 85 deg envelope",
+                    sin_theta.clamp(-1.0, 1.0).asin().abs().to_degrees()
+                ),
+            ));
+            break;
+        }
+    }
+    let mut metrics = acc.finish();
+    let tracking_cost = metrics.cost;
+    let (diverged, reason, t_end) = match stop {
+        None => (false, None, n as f64 * h),
+        Some((t_fail, why)) => {
+            metrics.cost = failure_cost(settings.duration, t_fail);
+            (true, Some(why), t_fail)
+        }
+    };
+    Ok(RunResult {
+        metrics,
+        tracking_cost,
+        diverged,
+        reason,
+        t_end,
+        steps,
+        wall_time_s: start.elapsed().as_secs_f64(),
+    })
+}

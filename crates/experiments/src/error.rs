@@ -1,0 +1,52 @@
+//! The one error type of the experiments crate.
+
+use thiserror::Error;
+
+/// What can go wrong when setting up or running an experiment. Every variant names the
+/// offending field or name and what is allowed.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ExperimentError {
+    /// A numeric setting breaks its rule.
+    #[error("invalid {field} = {value}: {rule}")]
+    Invalid {
+        /// The setting's name.
+        field: String,
+        /// The offending value.
+        value: f64,
+        /// The rule it breaks (the allowed range).
+        rule: String,
+    },
+    /// A name (trajectory, controller, …) that is not one of the allowed ones.
+    #[error("unknown {what} {name:?} (allowed: {allowed})")]
+    UnknownName {
+        /// What was being named (`trajectory`, `controller`).
+        what: &'static str,
+        /// The name given.
+        name: String,
+        /// The allowed names, comma-separated.
+        allowed: String,
+    },
+    /// Controller parameters that could not be read (unknown key, wrong type).
+    #[error("{controller} parameters: {message}")]
+    Parameters {
+        /// The controller whose parameters were read.
+        controller: String,
+        /// What was wrong.
+        message: String,
+    },
+    /// The vehicle model refused a setting.
+    #[error(transparent)]
+    Dynamics(#[from] auv_dynamics::DynamicsError),
+}
+
+impl ExperimentError {
+    /// An [`ExperimentError::Invalid`] for `field`.
+    pub fn invalid(field: impl Into<String>, value: f64, rule: impl Into<String>) -> Self {
+        Self::Invalid {
+            field: field.into(),
+            value,
+            rule: rule.into(),
+        }
+    }
+}
