@@ -1,6 +1,7 @@
 //! The closed loop of `experiments`: a full 20-s run of case 1 (eq. 59–61, 2000 steps at
 //! 10 ms) with the computed-torque yardstick, disturbances off and on (`paper` preset, both
-//! sampling modes), and one controller step.
+//! sampling modes), and one controller step; the same for the ANS controller (the paper's
+//! law, crate `smc-controller`), which is what the optimisers will call millions of times.
 
 use auv_core::{Controller, Eta, Measurement, NoDisturbance, Nu};
 use auv_dynamics::Remus;
@@ -63,6 +64,42 @@ fn bench(c: &mut Criterion) {
     };
     g.bench_function("ctc one control step", |b| {
         b.iter(|| black_box(ctc.control(black_box(7.3), black_box(&m), &traj)))
+    });
+    let mut ans =
+        experiments::controllers::build("ans", None, &nominal, settings.step, DEFAULT_TAU_MAX)
+            .expect("ans");
+    g.bench_function("ans one control step", |b| {
+        b.iter(|| black_box(ans.control(black_box(7.3), black_box(&m), &traj)))
+    });
+    g.bench_function("ans paper 20 s, no disturbance", |b| {
+        b.iter(|| {
+            ans.reset();
+            let r = run_closed_loop(
+                &nominal,
+                &NoDisturbance,
+                ans.as_mut(),
+                &traj,
+                &settings,
+                &mut (),
+            )
+            .expect("run");
+            black_box(r.metrics.cost)
+        })
+    });
+    g.bench_function("ans paper 20 s, paper preset, held per step", |b| {
+        b.iter(|| {
+            ans.reset();
+            let r = run_closed_loop(
+                &plant,
+                &run.disturbance,
+                ans.as_mut(),
+                &traj,
+                &settings,
+                &mut (),
+            )
+            .expect("run");
+            black_box(r.metrics.cost)
+        })
     });
     g.finish();
 }
