@@ -34,7 +34,14 @@ fn bench_model(c: &mut Criterion) {
         b.iter(|| rk4.step(&EulerForm(&model), 0.0, black_box(&xe), black_box(&input)))
     });
     g.bench_function("rk4_step/quaternion", |b| {
-        b.iter(|| rk4.step(&QuaternionForm(&model), 0.0, black_box(&xq), black_box(&input)))
+        b.iter(|| {
+            rk4.step(
+                &QuaternionForm(&model),
+                0.0,
+                black_box(&xq),
+                black_box(&input),
+            )
+        })
     });
     g.bench_function("run_20s/quaternion_rk4_2000_steps", |b| {
         b.iter(|| {

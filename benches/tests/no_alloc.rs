@@ -30,7 +30,10 @@ static GLOBAL: Counting = Counting;
 fn rk4_steps_do_not_allocate() {
     let model = Remus::prestero();
     let input = model.actuators(0.1, -0.05);
-    let s = VehicleState::new(Eta::new(0.0, 0.0, 1.0, 0.1, -0.2, 0.3), Nu::new(1.5, 0.1, 0.0, 0.1, 0.0, 0.1));
+    let s = VehicleState::new(
+        Eta::new(0.0, 0.0, 1.0, 0.1, -0.2, 0.3),
+        Nu::new(1.5, 0.1, 0.0, 0.1, 0.0, 0.1),
+    );
     let (mut xe, mut xq) = (s.to_euler_vector(), s.to_quaternion_vector());
     let rk4 = Rk4::new(0.01).unwrap();
     let before = ALLOCS.load(Ordering::SeqCst);

@@ -111,6 +111,10 @@ mod tests {
             &Eta::new(0.5, 0.0, 0.0, -3.1, 0.0, 0.0),
         );
         assert!((e[0] - 0.5).abs() < 1e-15);
-        assert!((e[3] - (6.2 - std::f64::consts::TAU)).abs() < 1e-12, "{}", e[3]);
+        assert!(
+            (e[3] - (6.2 - std::f64::consts::TAU)).abs() < 1e-12,
+            "{}",
+            e[3]
+        );
     }
 }

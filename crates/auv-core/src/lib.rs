@@ -22,11 +22,11 @@ pub mod integrate;
 pub mod state;
 pub mod types;
 
-pub use environment::{
-    Disturbance, Disturbed, Environment, NoDisturbance, VehicleDynamics, VehicleSnapshot,
-};
 pub use control::{
     ControlOutput, Controller, Measurement, Reference, ReferencePoint, tracking_error, wrap_angle,
+};
+pub use environment::{
+    Disturbance, Disturbed, Environment, NoDisturbance, VehicleDynamics, VehicleSnapshot,
 };
 pub use error::CoreError;
 pub use input::{ActuatorCommand, ControlInput, InputLimits};

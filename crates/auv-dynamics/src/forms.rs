@@ -12,11 +12,11 @@
 //! 1e-6 over 20 s (see the tests).
 
 use crate::Remus;
-use auv_core::ControlInput;
 use crate::kinematics::{
     euler_from_rotation, euler_rate_matrix, quaternion_from_euler, quaternion_rate,
     rotation_from_quaternion, rotation_zyx, unwrap_near,
 };
+use auv_core::ControlInput;
 use auv_core::{Environment, Eta, Nu, Vec3, Vec12, VehicleDynamics, VehicleSnapshot};
 use nalgebra::{SVector, Vector4};
 

@@ -32,8 +32,8 @@ mod model;
 mod params;
 pub mod sim;
 
+pub use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 pub use error::DynamicsError;
 pub use forms::{EulerForm, QuaternionForm, VehicleState};
-pub use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 pub use model::Remus;
 pub use params::{PRESTERO_REMUS_TOML, RemusParams};

@@ -1,8 +1,8 @@
 //! The REMUS model: constant mass matrix (eq. A.1) and the force sums ΣX…ΣN.
 
-use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 use crate::kinematics::skew;
 use crate::{DynamicsError, RemusParams};
+use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 use auv_core::{Environment, Mat3, Mat6, Nu, Tau, Vec3};
 use nalgebra::Matrix3;
 

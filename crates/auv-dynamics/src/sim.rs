@@ -2,8 +2,8 @@
 //! checks that stop a run before it writes a non-finite or singular row.
 
 use crate::forms::{QuaternionForm, Vec13, VehicleState};
-use auv_core::ControlInput;
 use crate::{DynamicsError, Remus};
+use auv_core::ControlInput;
 use auv_core::{Disturbance, Disturbed, Rk4};
 
 /// Default largest |θ| a run accepts: 89.9°. Euler-angle kinematics (and every controller

@@ -64,11 +64,10 @@ impl<const N: usize> Grid2Network<N> {
         self.axes[0].factors(x0, |k, g| g0[k] = g);
         self.axes[1].factors(x1, |k, g| g1[k] = g);
         let mut y = 0.0;
-        for a in 0..N {
-            for b in 0..N {
-                let h = g0[a] * g1[b];
-                self.h[a][b] = h;
-                y += self.weights[a][b] * h;
+        for ((h_row, w_row), &ga) in self.h.iter_mut().zip(&self.weights).zip(&g0) {
+            for ((h, w), &gb) in h_row.iter_mut().zip(w_row).zip(&g1) {
+                *h = ga * gb;
+                y += w * *h;
             }
         }
         y
@@ -86,11 +85,10 @@ impl<const N: usize> Grid2Network<N> {
         let keep = 1.0 - dt * law.gamma() * law.sigma();
         let push = dt * law.gamma() * s;
         let mut norm2 = 0.0;
-        for a in 0..N {
-            for b in 0..N {
-                let w = self.weights[a][b] * keep - push * self.h[a][b];
-                self.weights[a][b] = w;
-                norm2 += w * w;
+        for (w_row, h_row) in self.weights.iter_mut().zip(&self.h) {
+            for (w, h) in w_row.iter_mut().zip(h_row) {
+                *w = *w * keep - push * h;
+                norm2 += *w * *w;
             }
         }
         let w_max = law.w_max();
