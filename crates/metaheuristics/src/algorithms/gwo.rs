@@ -1,0 +1,429 @@
+//! Grey wolf optimisers: canonical GWO and the HGWO-SA reconstruction.
+
+use crate::core::{Best, Context, Population, Solver, SolverState};
+use crate::error::{Error, Result};
+use crate::rng::Rng;
+use serde::{Deserialize, Serialize};
+
+/// Where GWO's leaders α, β, δ come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum LeaderMode {
+    /// The authors' MATLAB code (and niapy): after each evaluation, in index order,
+    /// `f < F_α ⇒ α`; else `F_α < f < F_β ⇒ β`; else `F_β < f < F_δ ⇒ δ`. A new α does not
+    /// demote the old α, so β and δ may be older, more spread-out points (more diversity).
+    #[default]
+    Original,
+    /// The three best distinct points evaluated during the whole run (a new α pushes the
+    /// old α to β and the old β to δ).
+    Archive,
+    /// The three best wolves of the current population (mealpy's `OriginalGWO`).
+    CurrentTop3,
+}
+
+/// The best three distinct points seen so far, ordered α, β, δ.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Leaders {
+    /// Positions, `3 × D` row-major (α, β, δ).
+    pub x: Vec<f64>,
+    /// Costs (α ≤ β ≤ δ; `+∞` while unfilled).
+    pub f: [f64; 3],
+    d: usize,
+}
+
+impl Leaders {
+    /// An empty archive for dimension `d`.
+    pub fn empty(d: usize) -> Self {
+        Self {
+            x: vec![0.0; 3 * d],
+            f: [f64::INFINITY; 3],
+            d,
+        }
+    }
+
+    /// Leader `k` (0 = α).
+    #[inline]
+    pub fn row(&self, k: usize) -> &[f64] {
+        // An unfilled slot (fewer than three distinct points so far) falls back to α.
+        let k = if self.f[k].is_finite() || k == 0 {
+            k
+        } else {
+            0
+        };
+        &self.x[k * self.d..(k + 1) * self.d]
+    }
+
+    /// Offers a point to the archive.
+    pub fn insert(&mut self, x: &[f64], f: f64) {
+        let d = self.d;
+        let Some(k) = (0..3).find(|&k| f < self.f[k]) else {
+            return;
+        };
+        for j in 0..k {
+            if self.x[j * d..(j + 1) * d] == *x {
+                return; // already a better-or-equal leader
+            }
+        }
+        for j in (k + 1..3).rev() {
+            self.f[j] = self.f[j - 1];
+            self.x.copy_within((j - 1) * d..j * d, j * d);
+        }
+        self.f[k] = f;
+        self.x[k * d..(k + 1) * d].copy_from_slice(x);
+    }
+
+    /// The update rule of the authors' code (see [`LeaderMode::Original`]).
+    pub fn insert_original(&mut self, x: &[f64], f: f64) {
+        let d = self.d;
+        let k = if f < self.f[0] {
+            0
+        } else if f > self.f[0] && f < self.f[1] {
+            1
+        } else if f > self.f[0] && f > self.f[1] && f < self.f[2] {
+            2
+        } else {
+            return;
+        };
+        self.f[k] = f;
+        self.x[k * d..(k + 1) * d].copy_from_slice(x);
+    }
+
+    /// Offers the rows of `(x, f)` in index order according to `mode`
+    /// ([`LeaderMode::CurrentTop3`] is handled by [`Leaders::set_from_top3`]).
+    pub fn offer(&mut self, x: &[f64], f: &[f64], mode: LeaderMode) {
+        let d = self.d;
+        for (i, &fi) in f.iter().enumerate() {
+            let row = &x[i * d..(i + 1) * d];
+            match mode {
+                LeaderMode::Original => self.insert_original(row, fi),
+                LeaderMode::Archive => self.insert(row, fi),
+                LeaderMode::CurrentTop3 => {}
+            }
+        }
+    }
+
+    /// Sets α, β, δ to the three best rows of `pop` (`order` is scratch space).
+    pub fn set_from_top3(&mut self, pop: &Population, order: &mut Vec<usize>) {
+        crate::core::sort_indices(&pop.f, order);
+        self.f = [f64::INFINITY; 3];
+        for (k, &i) in order.iter().take(3).enumerate() {
+            self.f[k] = pop.f[i];
+            self.x[k * self.d..(k + 1) * self.d].copy_from_slice(pop.row(i));
+        }
+        if pop.n < 3 {
+            for k in pop.n..3 {
+                self.x.copy_within(0..self.d, k * self.d);
+            }
+        }
+    }
+}
+
+/// The GWO position update (Mirjalili et al. 2014, eqs. 3.1–3.7) of every wolf of `pop`
+/// into `out`: `Y = (Σ_{L∈{α,β,δ}} X_L − A_L ⊙ |C_L ⊙ X_L − X|) / 3`, with
+/// `A_L = a(2r−1)`, `C_L = 2r` (independent per leader and dimension). No bound repair.
+pub(crate) fn gwo_move(
+    pop: &Population,
+    leaders: &Leaders,
+    a: f64,
+    rng: &mut Rng,
+    out: &mut [f64],
+) {
+    let d = pop.d;
+    let (xa, xb, xd) = (leaders.row(0), leaders.row(1), leaders.row(2));
+    for i in 0..pop.n {
+        let xi = pop.row(i);
+        let yi = &mut out[i * d..(i + 1) * d];
+        for k in 0..d {
+            let mut s = 0.0;
+            for xl in [xa[k], xb[k], xd[k]] {
+                let big_a = a * (2.0 * rng.uniform() - 1.0);
+                let c = 2.0 * rng.uniform();
+                s += xl - big_a * (c * xl - xi[k]).abs();
+            }
+            yi[k] = s / 3.0;
+        }
+    }
+}
+
+/// Canonical Grey Wolf Optimizer (Mirjalili, Mirjalili & Lewis 2014, Adv. Eng. Softw.
+/// 69:46–61).
+///
+/// `a = 2(1 − t/T)` for `t = 1..T` (reaches 0 at the last iteration); candidates are
+/// clipped to the box; by default every wolf moves to its candidate (`greedy = false`) and
+/// the leaders follow the authors' code ([`LeaderMode::Original`]). `greedy = true` with
+/// [`LeaderMode::CurrentTop3`] reproduces mealpy's `OriginalGWO`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Gwo {
+    /// Keep a wolf's old position unless its candidate is strictly better (mealpy). Default
+    /// `false` (the paper: always move).
+    pub greedy: bool,
+    /// Leader source. Default [`LeaderMode::Original`].
+    pub leaders: LeaderMode,
+    /// Start value of `a` (paper: 2).
+    pub a_start: f64,
+}
+
+impl Default for Gwo {
+    fn default() -> Self {
+        Self {
+            greedy: false,
+            leaders: LeaderMode::Original,
+            a_start: 2.0,
+        }
+    }
+}
+
+impl Gwo {
+    /// mealpy 3.0.3's `OriginalGWO`: greedy replacement, leaders = current best three.
+    pub fn mealpy() -> Self {
+        Self {
+            greedy: true,
+            leaders: LeaderMode::CurrentTop3,
+            ..Self::default()
+        }
+    }
+}
+
+/// State of [`Gwo`] and [`HgwoSa`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GwoState {
+    /// Current wolves.
+    pub pop: Population,
+    /// α, β, δ.
+    pub leaders: Leaders,
+    /// Best so far.
+    pub best: Best,
+    /// Value of `a` used in the last iteration.
+    pub a: f64,
+    /// Current SA temperature (HGWO-SA only; 0 for GWO).
+    pub temperature: f64,
+    cand: Vec<f64>,
+    cand_f: Vec<f64>,
+    accept_u: Vec<f64>,
+    order: Vec<usize>,
+}
+
+impl SolverState for GwoState {
+    fn best_position(&self) -> &[f64] {
+        &self.best.x
+    }
+    fn best_cost(&self) -> f64 {
+        self.best.f
+    }
+    fn population(&self) -> &Population {
+        &self.pop
+    }
+}
+
+fn gwo_init(pop: Population, mode: LeaderMode) -> GwoState {
+    let (n, d) = (pop.n, pop.d);
+    let mut leaders = Leaders::empty(d);
+    let mut order = Vec::with_capacity(n);
+    match mode {
+        // The initial leaders are the three best initial wolves in every mode (the MATLAB
+        // code's scan from +∞ would leave β, δ at whichever agents came first).
+        LeaderMode::CurrentTop3 | LeaderMode::Original => leaders.set_from_top3(&pop, &mut order),
+        LeaderMode::Archive => leaders.offer(&pop.x, &pop.f, mode),
+    }
+    GwoState {
+        best: Best::of(&pop),
+        leaders,
+        a: 2.0,
+        temperature: 0.0,
+        cand: vec![0.0; n * d],
+        cand_f: vec![0.0; n],
+        accept_u: vec![0.0; n],
+        order,
+        pop,
+    }
+}
+
+fn check_a(a: f64, name: &'static str) -> Result<()> {
+    if !(a.is_finite() && a > 0.0) {
+        return Err(Error::Parameter {
+            name,
+            value: a,
+            allowed: "a finite number > 0",
+        });
+    }
+    Ok(())
+}
+
+impl Solver for Gwo {
+    type State = GwoState;
+
+    fn name(&self) -> &'static str {
+        "gwo"
+    }
+
+    fn min_population(&self) -> usize {
+        3
+    }
+
+    fn validate(&self) -> Result<()> {
+        check_a(self.a_start, "Gwo.a_start")
+    }
+
+    fn init(&self, initial: Population, _ctx: &mut Context<'_, '_>) -> GwoState {
+        gwo_init(initial, self.leaders)
+    }
+
+    fn step(&self, s: &mut GwoState, ctx: &mut Context<'_, '_>) {
+        s.a = self.a_start * (1.0 - ctx.progress());
+        gwo_move(&s.pop, &s.leaders, s.a, ctx.rng, &mut s.cand);
+        crate::core::clip_rows(ctx.bounds(), &mut s.cand);
+        ctx.eval.evaluate(&s.cand, &mut s.cand_f);
+        offer_candidates(s, self.leaders);
+        replace(s, self.greedy);
+        if self.leaders == LeaderMode::CurrentTop3 {
+            s.leaders.set_from_top3(&s.pop, &mut s.order);
+        }
+    }
+}
+
+fn replace(s: &mut GwoState, greedy: bool) {
+    let d = s.pop.d;
+    if greedy {
+        for i in 0..s.pop.n {
+            if s.cand_f[i] < s.pop.f[i] {
+                s.pop.f[i] = s.cand_f[i];
+                s.pop.x[i * d..(i + 1) * d].copy_from_slice(&s.cand[i * d..(i + 1) * d]);
+            }
+        }
+    } else {
+        std::mem::swap(&mut s.pop.x, &mut s.cand);
+        std::mem::swap(&mut s.pop.f, &mut s.cand_f);
+    }
+}
+
+/// Offers the evaluated candidates to the leader archive and to the best-so-far.
+fn offer_candidates(s: &mut GwoState, mode: LeaderMode) {
+    s.leaders.offer(&s.cand, &s.cand_f, mode);
+    let d = s.pop.d;
+    s.best.update(&s.cand, &s.cand_f, d);
+}
+
+/// **Reconstruction** of the seed paper's IGWO, the hybrid grey wolf optimiser with
+/// simulated annealing HGWO-SA of Hasan & Abbas 2020 (TELKOMNIKA 18(6):3173–3183, the
+/// paper's ref. [10]). The exact coupling of that paper is not available; this is the
+/// documented assumption of `docs/metaheuristics.md` §3.1:
+///
+/// * candidates are built exactly as in canonical GWO (`a = 2(1 − t/T)`, clip);
+/// * a candidate replaces its wolf by a Metropolis test: always if `Δ = f(Y) − f(X) ≤ 0`,
+///   else with probability `exp(−Δ/τ_t)`;
+/// * `τ_t = τ_0 · ρ^(t−1)`, `τ_0 = std(F⁰)` of the initial costs (1 if that is 0 or not
+///   finite) unless [`HgwoSa::t0`] is set; `ρ = 0.95` (geometric cooling);
+/// * leaders are kept over the whole run as in [`Gwo`] (α is always the best so far), so
+///   an accepted worse move never loses the best.
+///
+/// No extra evaluations: the budget equals GWO's. As `τ → 0` it becomes greedy GWO.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HgwoSa {
+    /// Initial temperature; `None` = sample std of the initial costs.
+    pub t0: Option<f64>,
+    /// Geometric cooling factor `ρ ∈ (0, 1]`. Default 0.95.
+    pub cooling: f64,
+    /// Start value of `a` (2).
+    pub a_start: f64,
+    /// Leader source (as [`Gwo::leaders`]; [`LeaderMode::CurrentTop3`] is treated as
+    /// [`LeaderMode::Archive`] so that an accepted worse move cannot lose the best).
+    pub leaders: LeaderMode,
+}
+
+impl Default for HgwoSa {
+    fn default() -> Self {
+        Self {
+            t0: None,
+            cooling: 0.95,
+            a_start: 2.0,
+            leaders: LeaderMode::Original,
+        }
+    }
+}
+
+impl HgwoSa {
+    fn leader_mode(&self) -> LeaderMode {
+        match self.leaders {
+            LeaderMode::CurrentTop3 => LeaderMode::Archive,
+            m => m,
+        }
+    }
+}
+
+impl Solver for HgwoSa {
+    type State = GwoState;
+
+    fn name(&self) -> &'static str {
+        "igwo"
+    }
+
+    fn min_population(&self) -> usize {
+        3
+    }
+
+    fn validate(&self) -> Result<()> {
+        check_a(self.a_start, "HgwoSa.a_start")?;
+        if !(self.cooling > 0.0 && self.cooling <= 1.0) {
+            return Err(Error::Parameter {
+                name: "HgwoSa.cooling",
+                value: self.cooling,
+                allowed: "0 < cooling <= 1",
+            });
+        }
+        if let Some(t0) = self.t0
+            && !(t0.is_finite() && t0 > 0.0)
+        {
+            return Err(Error::Parameter {
+                name: "HgwoSa.t0",
+                value: t0,
+                allowed: "a finite number > 0",
+            });
+        }
+        Ok(())
+    }
+
+    fn init(&self, initial: Population, _ctx: &mut Context<'_, '_>) -> GwoState {
+        let t0 = self.t0.unwrap_or_else(|| {
+            let finite: Vec<f64> = initial
+                .f
+                .iter()
+                .copied()
+                .filter(|v| v.is_finite())
+                .collect();
+            let n = finite.len() as f64;
+            if finite.len() < 2 {
+                return 1.0;
+            }
+            let m = finite.iter().sum::<f64>() / n;
+            let sd = (finite.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (n - 1.0)).sqrt();
+            if sd.is_finite() && sd > 0.0 { sd } else { 1.0 }
+        });
+        let mut s = gwo_init(initial, self.leader_mode());
+        s.temperature = t0;
+        s
+    }
+
+    fn step(&self, s: &mut GwoState, ctx: &mut Context<'_, '_>) {
+        s.a = self.a_start * (1.0 - ctx.progress());
+        gwo_move(&s.pop, &s.leaders, s.a, ctx.rng, &mut s.cand);
+        crate::core::clip_rows(ctx.bounds(), &mut s.cand);
+        for u in s.accept_u.iter_mut() {
+            *u = ctx.rng.uniform();
+        }
+        if ctx.iteration > 1 {
+            s.temperature *= self.cooling;
+        }
+        ctx.eval.evaluate(&s.cand, &mut s.cand_f);
+        offer_candidates(s, self.leader_mode());
+        let d = s.pop.d;
+        for i in 0..s.pop.n {
+            let delta = s.cand_f[i] - s.pop.f[i];
+            let accept = delta <= 0.0 || s.accept_u[i] < (-delta / s.temperature).exp();
+            if accept {
+                s.pop.f[i] = s.cand_f[i];
+                s.pop.x[i * d..(i + 1) * d].copy_from_slice(&s.cand[i * d..(i + 1) * d]);
+            }
+        }
+    }
+}

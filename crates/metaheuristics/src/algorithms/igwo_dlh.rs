@@ -1,0 +1,147 @@
+//! I-GWO with dimension learning-based hunting (Nadimi-Shahraki, Taghian & Mirjalili 2021).
+
+use super::gwo::{Leaders, gwo_move};
+use crate::core::{Best, Context, Population, Solver, SolverState, midpoint_repair};
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// Improved GWO with dimension learning-based hunting, Nadimi-Shahraki, Taghian &
+/// Mirjalili 2021 (Expert Syst. Appl. 166:113917).
+///
+/// Per iteration and wolf `i`: a GWO candidate `G_i` (eq. 11, `a = 2 − 2(t−1)/T`, leaders
+/// = best three of the current population) and a DLH candidate
+/// `H_{i,d} = X_{i,d} + r·(X_{n,d} − X_{π(i),d})` (eq. 12–13) where `n` is drawn per
+/// dimension from the neighbourhood `{j : ‖X_i − X_j‖ ≤ ‖X_i − G_i‖}` (eq. 12) and `π` is a
+/// random permutation; both repaired by the midpoint rule; the better of the two replaces
+/// `X_i` only if it improves it (eq. 14–15). **2N evaluations per iteration.**
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct IgwoDlh {
+    /// Start value of `a` (2).
+    pub a_start: f64,
+}
+
+impl Default for IgwoDlh {
+    fn default() -> Self {
+        Self { a_start: 2.0 }
+    }
+}
+
+/// State of [`IgwoDlh`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IgwoDlhState {
+    /// Current wolves.
+    pub pop: Population,
+    /// α, β, δ of the current population.
+    pub leaders: Leaders,
+    /// Best so far.
+    pub best: Best,
+    /// `[G_1..G_N, H_1..H_N]` candidates (2N × D).
+    cand: Vec<f64>,
+    cand_f: Vec<f64>,
+    dist: Vec<f64>,
+    perm: Vec<usize>,
+    nbh: Vec<usize>,
+    order: Vec<usize>,
+}
+
+impl SolverState for IgwoDlhState {
+    fn best_position(&self) -> &[f64] {
+        &self.best.x
+    }
+    fn best_cost(&self) -> f64 {
+        self.best.f
+    }
+    fn population(&self) -> &Population {
+        &self.pop
+    }
+}
+
+fn dist2(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+impl Solver for IgwoDlh {
+    type State = IgwoDlhState;
+
+    fn name(&self) -> &'static str {
+        "igwo-dlh"
+    }
+
+    fn min_population(&self) -> usize {
+        3
+    }
+
+    fn validate(&self) -> Result<()> {
+        if !(self.a_start.is_finite() && self.a_start > 0.0) {
+            return Err(Error::Parameter {
+                name: "IgwoDlh.a_start",
+                value: self.a_start,
+                allowed: "a finite number > 0",
+            });
+        }
+        Ok(())
+    }
+
+    fn evaluations_per_iteration(&self, n: usize) -> usize {
+        2 * n
+    }
+
+    fn init(&self, pop: Population, _ctx: &mut Context<'_, '_>) -> IgwoDlhState {
+        let (n, d) = (pop.n, pop.d);
+        IgwoDlhState {
+            best: Best::of(&pop),
+            leaders: Leaders::empty(d),
+            cand: vec![0.0; 2 * n * d],
+            cand_f: vec![0.0; 2 * n],
+            dist: vec![0.0; n * n],
+            perm: (0..n).collect(),
+            nbh: Vec::with_capacity(n),
+            order: Vec::with_capacity(n),
+            pop,
+        }
+    }
+
+    fn step(&self, s: &mut IgwoDlhState, ctx: &mut Context<'_, '_>) {
+        let (n, d) = (s.pop.n, s.pop.d);
+        let t0 = (ctx.iteration - 1) as f64 / ctx.max_iterations as f64;
+        let a = self.a_start * (1.0 - t0);
+        s.leaders.set_from_top3(&s.pop, &mut s.order);
+        let (g, h) = s.cand.split_at_mut(n * d);
+        gwo_move(&s.pop, &s.leaders, a, ctx.rng, g);
+        let bounds = ctx.eval.bounds();
+        for i in 0..n {
+            midpoint_repair(bounds, &mut g[i * d..(i + 1) * d], s.pop.row(i));
+        }
+        for i in 0..n {
+            for j in i..n {
+                let v = dist2(s.pop.row(i), s.pop.row(j));
+                s.dist[i * n + j] = v;
+                s.dist[j * n + i] = v;
+            }
+        }
+        ctx.rng.shuffle(&mut s.perm);
+        for i in 0..n {
+            let r2 = dist2(s.pop.row(i), &g[i * d..(i + 1) * d]);
+            s.nbh.clear();
+            s.nbh.extend((0..n).filter(|&j| s.dist[i * n + j] <= r2));
+            let p = s.perm[i];
+            for k in 0..d {
+                let nb = s.nbh[ctx.rng.below(s.nbh.len())];
+                h[i * d + k] = s.pop.x[i * d + k]
+                    + ctx.rng.uniform() * (s.pop.x[nb * d + k] - s.pop.x[p * d + k]);
+            }
+            midpoint_repair(bounds, &mut h[i * d..(i + 1) * d], s.pop.row(i));
+        }
+        ctx.eval.evaluate(&s.cand, &mut s.cand_f);
+        for i in 0..n {
+            let (fg, fh) = (s.cand_f[i], s.cand_f[n + i]);
+            let w = if fg < fh { i } else { n + i };
+            if s.cand_f[w] < s.pop.f[i] {
+                s.pop.f[i] = s.cand_f[w];
+                s.pop.x[i * d..(i + 1) * d].copy_from_slice(&s.cand[w * d..(w + 1) * d]);
+            }
+        }
+        s.best.update(&s.pop.x, &s.pop.f, d);
+    }
+}

@@ -1,0 +1,135 @@
+//! Quantum-behaved particle swarm optimisation (Sun, Feng & Xu 2004; Sun, Xu & Feng 2004).
+
+use super::pso::update_pbest;
+use crate::core::{Best, Context, Population, Solver, SolverState};
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// QPSO in its mean-best form (Sun, Xu & Feng 2004, IEEE CIS):
+/// `M = mean_i P_i`, `p = φ P_i + (1 − φ) G` (φ ~ U(0,1) per dimension),
+/// `x = p ± β_t |M − x| ln(1/u)` (`u ∈ (0,1]`, sign ±1 with probability ½), clip,
+/// greedy personal bests, synchronous global best.
+/// `β_t = β_end + (β_start − β_end)(T − t)/T` (1.0 → 0.5, the usual linear schedule).
+///
+/// Small-budget tight loops (MPC): run it with [`crate::Evaluation::Sequential`] and pass
+/// the previous solution with [`crate::Executor::initial_positions`] (warm start).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Qpso {
+    /// Contraction–expansion coefficient at `t = 0` (1.0).
+    pub beta_start: f64,
+    /// Contraction–expansion coefficient at `t = T` (0.5).
+    pub beta_end: f64,
+}
+
+impl Default for Qpso {
+    fn default() -> Self {
+        Self {
+            beta_start: 1.0,
+            beta_end: 0.5,
+        }
+    }
+}
+
+/// State of [`Qpso`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct QpsoState {
+    /// Current positions and costs.
+    pub pop: Population,
+    /// Personal bests.
+    pub pbest: Population,
+    /// Global best.
+    pub best: Best,
+    /// β of the last iteration.
+    pub beta: f64,
+    mbest: Vec<f64>,
+    cand: Vec<f64>,
+    cand_f: Vec<f64>,
+}
+
+impl SolverState for QpsoState {
+    fn best_position(&self) -> &[f64] {
+        &self.best.x
+    }
+    fn best_cost(&self) -> f64 {
+        self.best.f
+    }
+    fn population(&self) -> &Population {
+        &self.pop
+    }
+}
+
+impl Solver for Qpso {
+    type State = QpsoState;
+
+    fn name(&self) -> &'static str {
+        "qpso"
+    }
+
+    fn validate(&self) -> Result<()> {
+        // Sun et al. 2012 (Evol. Comput. 20(3)): a particle converges only for β < e^γ ≈ 1.781.
+        let limit = 0.577_215_664_901_532_9_f64.exp();
+        for (v, name) in [
+            (self.beta_start, "Qpso.beta_start"),
+            (self.beta_end, "Qpso.beta_end"),
+        ] {
+            if !(v > 0.0 && v < limit) {
+                return Err(Error::Parameter {
+                    name,
+                    value: v,
+                    allowed: "0 < beta < e^gamma = 1.781 (Sun et al. 2012)",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn init(&self, pop: Population, _ctx: &mut Context<'_, '_>) -> QpsoState {
+        let (n, d) = (pop.n, pop.d);
+        QpsoState {
+            best: Best::of(&pop),
+            pbest: pop.clone(),
+            beta: self.beta_start,
+            mbest: vec![0.0; d],
+            cand: vec![0.0; n * d],
+            cand_f: vec![0.0; n],
+            pop,
+        }
+    }
+
+    fn step(&self, s: &mut QpsoState, ctx: &mut Context<'_, '_>) {
+        let (n, d) = (s.pop.n, s.pop.d);
+        s.beta = self.beta_end + (self.beta_start - self.beta_end) * (1.0 - ctx.progress());
+        s.mbest.fill(0.0);
+        for i in 0..n {
+            for k in 0..d {
+                s.mbest[k] += s.pbest.x[i * d + k];
+            }
+        }
+        for m in &mut s.mbest {
+            *m /= n as f64;
+        }
+        let bounds = ctx.eval.bounds();
+        let rng = &mut *ctx.rng;
+        for i in 0..n {
+            for k in 0..d {
+                let j = i * d + k;
+                let phi = rng.uniform();
+                let p = phi * s.pbest.x[j] + (1.0 - phi) * s.best.x[k];
+                let u = rng.uniform_open0();
+                let step = s.beta * (s.mbest[k] - s.pop.x[j]).abs() * (1.0 / u).ln();
+                s.cand[j] = if rng.uniform() < 0.5 {
+                    p + step
+                } else {
+                    p - step
+                };
+            }
+            bounds.clip(&mut s.cand[i * d..(i + 1) * d]);
+        }
+        ctx.eval.evaluate(&s.cand, &mut s.cand_f);
+        s.pop.x.copy_from_slice(&s.cand);
+        s.pop.f.copy_from_slice(&s.cand_f);
+        update_pbest(&mut s.pbest, &s.cand, &s.cand_f);
+        s.best.update(&s.pbest.x, &s.pbest.f, d);
+    }
+}

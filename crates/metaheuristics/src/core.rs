@@ -1,0 +1,212 @@
+//! The solver trait, the population container and the shared helpers.
+
+use crate::error::Result;
+use crate::problem::{Bounds, Evaluator};
+use crate::rng::Rng;
+use serde::{Deserialize, Serialize};
+
+/// `N` points of `R^D` (row-major) with their costs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Population {
+    /// Number of agents `N`.
+    pub n: usize,
+    /// Dimension `D`.
+    pub d: usize,
+    /// Positions, row `i` is `x[i*d..(i+1)*d]`.
+    pub x: Vec<f64>,
+    /// Costs (`+∞` for NaN or not yet evaluated).
+    pub f: Vec<f64>,
+}
+
+impl Population {
+    /// `n` agents at the origin with cost `+∞`.
+    pub fn zeros(n: usize, d: usize) -> Self {
+        Self {
+            n,
+            d,
+            x: vec![0.0; n * d],
+            f: vec![f64::INFINITY; n],
+        }
+    }
+
+    /// Row `i`.
+    #[inline]
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.x[i * self.d..(i + 1) * self.d]
+    }
+
+    /// Row `i`, mutable.
+    #[inline]
+    pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
+        &mut self.x[i * self.d..(i + 1) * self.d]
+    }
+
+    /// Index of the lowest cost (ties: lowest index).
+    pub fn argmin(&self) -> usize {
+        argmin(&self.f)
+    }
+
+    /// Mean, standard deviation (population form), min and max of the costs.
+    pub fn cost_stats(&self) -> (f64, f64, f64, f64) {
+        let n = self.f.len() as f64;
+        let mean = self.f.iter().sum::<f64>() / n;
+        let var = if mean.is_finite() {
+            self.f.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n
+        } else {
+            f64::NAN
+        };
+        let min = self.f.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = self.f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (mean, var.sqrt(), min, max)
+    }
+}
+
+/// Index of the smallest value (total order, ties to the lowest index).
+#[inline]
+pub fn argmin(f: &[f64]) -> usize {
+    let mut best = 0;
+    for (i, v) in f.iter().enumerate().skip(1) {
+        if v.total_cmp(&f[best]).is_lt() {
+            best = i;
+        }
+    }
+    best
+}
+
+/// Fills `order` with `0..n` sorted by ascending cost (stable: ties by index).
+pub fn sort_indices(f: &[f64], order: &mut Vec<usize>) {
+    order.clear();
+    order.extend(0..f.len());
+    order.sort_by(|&a, &b| f[a].total_cmp(&f[b]));
+}
+
+/// The best point evaluated so far.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Best {
+    /// Position.
+    pub x: Vec<f64>,
+    /// Cost.
+    pub f: f64,
+}
+
+impl Best {
+    /// The best row of `pop`.
+    pub fn of(pop: &Population) -> Self {
+        let i = pop.argmin();
+        Self {
+            x: pop.row(i).to_vec(),
+            f: pop.f[i],
+        }
+    }
+
+    /// Replaces the best by any strictly better row of `(x, f)` (scanned in index order).
+    #[inline]
+    pub fn update(&mut self, x: &[f64], f: &[f64], d: usize) -> bool {
+        let i = argmin(f);
+        if f[i] < self.f {
+            self.f = f[i];
+            self.x.copy_from_slice(&x[i * d..(i + 1) * d]);
+            true
+        } else {
+            false
+        }
+    }
+}
+
+/// What a solver sees of the run during one iteration.
+pub struct Context<'r, 'p> {
+    /// The run's random-number generator (the only source of randomness).
+    pub rng: &'r mut Rng,
+    /// The counted, NaN-safe evaluator.
+    pub eval: &'r mut Evaluator<'p>,
+    /// Index of the iteration being performed, `1..=max_iterations`.
+    pub iteration: usize,
+    /// Planned number of iterations `T` (drives the parameter schedules).
+    pub max_iterations: usize,
+}
+
+impl Context<'_, '_> {
+    /// Fraction `t / T` of the schedule elapsed at this iteration (`1/T ..= 1`).
+    #[inline]
+    pub fn progress(&self) -> f64 {
+        (self.iteration as f64 / self.max_iterations as f64).min(1.0)
+    }
+
+    /// The search box.
+    #[inline]
+    pub fn bounds(&self) -> &Bounds {
+        self.eval.bounds()
+    }
+}
+
+/// Read access every algorithm state provides.
+pub trait SolverState {
+    /// The best position found so far.
+    fn best_position(&self) -> &[f64];
+    /// Its cost.
+    fn best_cost(&self) -> f64;
+    /// The current population (positions and costs) for statistics.
+    fn population(&self) -> &Population;
+}
+
+/// One metaheuristic: a parameter struct implements this; its state is a separate type.
+///
+/// The executor draws and evaluates the initial population, calls [`Solver::init`] once and
+/// then [`Solver::step`] once per iteration. A step must (a) draw all its random numbers
+/// and build all candidates sequentially from the population at the start of the
+/// iteration, (b) evaluate them with **one** call to [`Evaluator::evaluate`] (parallel),
+/// (c) update the state sequentially in index order — so that results are bit-identical
+/// for any number of threads.
+pub trait Solver: Sync {
+    /// The algorithm's state (population, memories, buffers).
+    type State: SolverState + Clone + Send;
+
+    /// Short name (e.g. `"gwo"`).
+    fn name(&self) -> &'static str;
+
+    /// Smallest population the algorithm works with.
+    fn min_population(&self) -> usize {
+        1
+    }
+
+    /// Checks the parameters (ranges are named in the error).
+    fn validate(&self) -> Result<()> {
+        Ok(())
+    }
+
+    /// Objective evaluations one iteration uses with population `n`.
+    fn evaluations_per_iteration(&self, n: usize) -> usize {
+        n
+    }
+
+    /// Builds the state from the evaluated initial population.
+    fn init(&self, initial: Population, ctx: &mut Context<'_, '_>) -> Self::State;
+
+    /// Performs one iteration.
+    fn step(&self, state: &mut Self::State, ctx: &mut Context<'_, '_>);
+}
+
+/// Componentwise clip of every row of `x` (length multiple of `D`) into the box.
+#[inline]
+pub fn clip_rows(bounds: &Bounds, x: &mut [f64]) {
+    let d = bounds.dim();
+    for row in x.chunks_exact_mut(d) {
+        bounds.clip(row);
+    }
+}
+
+/// Midpoint repair (L-SHADE/JADE rule): a component below `l` becomes `(prev + l)/2`,
+/// above `u` becomes `(prev + u)/2`, where `prev` is the agent's previous position.
+#[inline]
+pub fn midpoint_repair(bounds: &Bounds, y: &mut [f64], prev: &[f64]) {
+    for (k, v) in y.iter_mut().enumerate() {
+        let (l, u) = (bounds.lower()[k], bounds.upper()[k]);
+        if v.is_nan() {
+            *v = prev[k];
+        } else if *v < l {
+            *v = 0.5 * (prev[k] + l);
+        } else if *v > u {
+            *v = 0.5 * (prev[k] + u);
+        }
+    }
+}
