@@ -184,11 +184,15 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
             step: settings.step,
             duration: settings.duration,
             tau_max: std::array::from_fn(|j| tau_max[j]),
-            params: params
-                .as_ref()
-                .map(serde_json::to_value)
-                .transpose()
-                .context("controller parameters are not representable as JSON")?,
+            // Every parameter the controller ran with (defaults filled in).
+            params: Some(
+                controllers::resolved_params(&args.controller, params.as_ref())
+                    .map_err(InputError::from_display)
+                    .and_then(|t| {
+                        serde_json::to_value(t)
+                            .context("controller parameters are not representable as JSON")
+                    })?,
+            ),
             params_file: args.params.as_ref().map(|p| p.display().to_string()),
             vehicle: args.vehicle.as_ref().map(|p| p.display().to_string()),
             sampling: settings.sampling,

@@ -48,6 +48,38 @@ fn parse<T: for<'de> Deserialize<'de> + Default>(
     }
 }
 
+/// The complete parameter table controller `name` runs with, given the (possibly partial or
+/// absent) table `params`: every parameter with its value, defaults filled in. For reports.
+pub fn resolved_params(
+    name: &str,
+    params: Option<&toml::Table>,
+) -> Result<toml::Table, ExperimentError> {
+    let err = |message: String| ExperimentError::Parameters {
+        controller: name.to_string(),
+        message,
+    };
+    match name {
+        "ans" => {
+            let p = match params {
+                None => AnsParams::default(),
+                Some(t) => AnsParams::from_table(t).map_err(|e| err(e.to_string()))?,
+            };
+            Ok(p.to_table())
+        }
+        "ctc" => {
+            let p: CtcParams = parse(name, params)?;
+            let mut t = toml::Table::new();
+            t.insert("omega".into(), toml::Value::Float(p.omega));
+            Ok(t)
+        }
+        _ => Err(ExperimentError::UnknownName {
+            what: "controller",
+            name: name.to_string(),
+            allowed: CONTROLLER_NAMES.join(", "),
+        }),
+    }
+}
+
 /// Builds the controller `name` with parameters `params` (a TOML table, controller-specific;
 /// None for its defaults), knowing the `nominal` model, running at period `step` (s) and
 /// saturating at `tau_max`. Unknown names are an error that lists [`CONTROLLER_NAMES`].
@@ -118,6 +150,12 @@ mod tests {
         let t: toml::Table = toml::from_str("omga = 3.0").unwrap();
         let e = err(build("ctc", Some(&t), &m, 0.01, lim));
         assert!(e.contains("omga"), "{e}");
+        let full = resolved_params("ans", None).unwrap();
+        assert_eq!(full.len(), smc_controller::N_PARAMS);
+        assert_eq!(
+            resolved_params("ctc", None).unwrap()["omega"].as_float(),
+            Some(5.0)
+        );
         let a = build("ans", None, &m, 0.01, lim).unwrap();
         assert_eq!(a.name(), "ans");
         let t: toml::Table = toml::from_str("c_x = 9.0").unwrap();
