@@ -78,12 +78,19 @@ pub struct VehicleSnapshot {
 impl VehicleSnapshot {
     /// ZYX Euler angles (φ, θ, ψ) of the attitude, ψ and φ in (−π, π].
     pub fn euler(&self) -> Vec3 {
-        let r = &self.rotation;
-        let theta = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
-        let phi = r[(2, 1)].atan2(r[(2, 2)]);
-        let psi = r[(1, 0)].atan2(r[(0, 0)]);
-        Vec3::new(phi, theta, psi)
+        euler_from_rotation(&self.rotation)
     }
+}
+
+/// ZYX Euler angles (φ, θ, ψ) of a rotation matrix (body → NED), φ and ψ in (−π, π].
+#[inline]
+pub fn euler_from_rotation(r: &Mat3) -> Vec3 {
+    let theta = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
+    Vec3::new(
+        r[(2, 1)].atan2(r[(2, 2)]),
+        theta,
+        r[(1, 0)].atan2(r[(0, 0)]),
+    )
 }
 
 /// A model of environmental disturbances.

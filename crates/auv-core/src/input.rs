@@ -56,9 +56,35 @@ impl InputLimits {
     }
 }
 
+/// Direction-preserving saturation of a generalised force (controllers spec §1.7, step 8):
+/// ρ = maxᵢ |τᵢ| / τ_max,i; if ρ > 1 the whole vector is scaled by 1/ρ, so the coupled 6-DOF
+/// command keeps its direction (clipping each axis separately would distort it). Returns the
+/// (possibly scaled) force and ρ; ρ > 1 means the command was saturated.
+#[inline]
+pub fn saturate_direction(tau: &Tau, tau_max: &Tau) -> (Tau, f64) {
+    let rho = (0..6)
+        .map(|i| tau[i].abs() / tau_max[i])
+        .fold(0.0, f64::max);
+    if rho > 1.0 {
+        (tau / rho, rho)
+    } else {
+        (*tau, rho)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn direction_preserving_saturation_scales_the_whole_vector() {
+        let lim = Tau::new(300.0, 600.0, 600.0, 20.0, 100.0, 200.0);
+        let (t, rho) = saturate_direction(&Tau::new(600.0, 300.0, 0.0, 0.0, 0.0, 0.0), &lim);
+        assert_eq!(rho, 2.0);
+        assert_eq!(t, Tau::new(300.0, 150.0, 0.0, 0.0, 0.0, 0.0));
+        let inside = Tau::new(1.0, -2.0, 3.0, 0.5, 1.0, 2.0);
+        assert_eq!(saturate_direction(&inside, &lim).0, inside);
+    }
 
     #[test]
     fn saturation_clamps_each_axis() {

@@ -23,6 +23,13 @@ use nalgebra::{SVector, Vector4};
 /// 13-vector (ν, position, quaternion).
 pub type Vec13 = SVector<f64, 13>;
 
+/// sin θ of a quaternion-form state: −R₃₁ = −2(ε₁ε₃ − ηε₂). Envelope checks on the pitch
+/// angle need no trigonometry.
+#[inline]
+pub fn sin_pitch(x: &Vec13) -> f64 {
+    -2.0 * (x[10] * x[12] - x[9] * x[11])
+}
+
 /// A vehicle state in the user-facing form: pose η and body velocity ν.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VehicleState {

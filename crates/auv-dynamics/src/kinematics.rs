@@ -18,6 +18,12 @@ pub fn rotation_zyx(phi: f64, theta: f64, psi: f64) -> Mat3 {
     let (sphi, cphi) = phi.sin_cos();
     let (sth, cth) = theta.sin_cos();
     let (spsi, cpsi) = psi.sin_cos();
+    rotation_sc(sphi, cphi, sth, cth, spsi, cpsi)
+}
+
+/// R(Θ) from the sines and cosines of φ, θ, ψ.
+#[inline(always)]
+fn rotation_sc(sphi: f64, cphi: f64, sth: f64, cth: f64, spsi: f64, cpsi: f64) -> Mat3 {
     matrix![
         cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth;
         spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi;
@@ -30,6 +36,12 @@ pub fn rotation_zyx(phi: f64, theta: f64, psi: f64) -> Mat3 {
 pub fn euler_rate_matrix(phi: f64, theta: f64) -> Mat3 {
     let (sphi, cphi) = phi.sin_cos();
     let (sth, cth) = theta.sin_cos();
+    rate_sc(sphi, cphi, sth, cth)
+}
+
+/// T(Θ) from the sines and cosines of φ, θ.
+#[inline(always)]
+fn rate_sc(sphi: f64, cphi: f64, sth: f64, cth: f64) -> Mat3 {
     let tth = sth / cth;
     matrix![
         1.0, sphi * tth, cphi * tth;
@@ -43,6 +55,12 @@ pub fn euler_rate_matrix(phi: f64, theta: f64) -> Mat3 {
 pub fn euler_rate_matrix_inv(phi: f64, theta: f64) -> Mat3 {
     let (sphi, cphi) = phi.sin_cos();
     let (sth, cth) = theta.sin_cos();
+    rate_inv_sc(sphi, cphi, sth, cth)
+}
+
+/// T(Θ)⁻¹ from the sines and cosines of φ, θ.
+#[inline(always)]
+fn rate_inv_sc(sphi: f64, cphi: f64, sth: f64, cth: f64) -> Mat3 {
     matrix![
         1.0, 0.0, -sth;
         0.0, cphi, cth * sphi;
@@ -130,16 +148,7 @@ pub fn rotation_from_quaternion(q: &Vector4<f64>) -> Mat3 {
     ]
 }
 
-/// ZYX Euler angles (φ, θ, ψ) of a rotation matrix, φ and ψ in (−π, π].
-#[inline]
-pub fn euler_from_rotation(r: &Mat3) -> Vec3 {
-    let theta = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
-    Vec3::new(
-        r[(2, 1)].atan2(r[(2, 2)]),
-        theta,
-        r[(1, 0)].atan2(r[(0, 0)]),
-    )
-}
+pub use auv_core::environment::euler_from_rotation;
 
 /// Quaternion kinematics q̇ = T_q(q) ω = ½ [−εᵀω; ηω + ε × ω] (Fossen 2011, eq. 2.78).
 #[inline(always)]
@@ -158,6 +167,63 @@ pub fn quaternion_rate(q: &Vector4<f64>, w: &Vec3) -> Vector4<f64> {
 pub fn unwrap_near(angle: f64, previous: f64) -> f64 {
     use std::f64::consts::TAU;
     angle + TAU * ((previous - angle) / TAU).round()
+}
+
+/// R(Θ), T(Θ), T(Θ)⁻¹ of one attitude from one evaluation of the six sin/cos (for a
+/// controller step that needs all three, and J̇ν, at the same attitude).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Attitude {
+    /// R(Θ), body → NED.
+    pub r: Mat3,
+    /// T(Θ), Θ̇ = T(Θ) ω.
+    pub t: Mat3,
+    /// T(Θ)⁻¹.
+    pub t_inv: Mat3,
+    sphi: f64,
+    cphi: f64,
+    sth: f64,
+    cth: f64,
+}
+
+impl Attitude {
+    /// R(Θ), T(Θ), T(Θ)⁻¹ (Fossen 2011, eqs. 2.18, 2.28–2.29).
+    #[inline]
+    pub fn new(phi: f64, theta: f64, psi: f64) -> Self {
+        let (sphi, cphi) = phi.sin_cos();
+        let (sth, cth) = theta.sin_cos();
+        let (spsi, cpsi) = psi.sin_cos();
+        Self {
+            r: rotation_sc(sphi, cphi, sth, cth, spsi, cpsi),
+            t: rate_sc(sphi, cphi, sth, cth),
+            t_inv: rate_inv_sc(sphi, cphi, sth, cth),
+            sphi,
+            cphi,
+            sth,
+            cth,
+        }
+    }
+
+    /// J̇(η, ν)ν = [R (ω × v); Ṫ ω] with Ṫ = ∂T/∂φ φ̇ + ∂T/∂θ θ̇ (pure kinematics), reusing
+    /// this step's sin/cos; `ang` = T ω = (φ̇, θ̇, ψ̇).
+    #[inline]
+    pub fn j_dot_nu(&self, v: &Vec3, w: &Vec3, ang: &Vec3) -> Eta {
+        let lin = self.r * w.cross(v);
+        let (sphi, cphi, sth, cth) = (self.sphi, self.cphi, self.sth, self.cth);
+        let (q, r) = (w.y, w.z);
+        let tth = sth / cth;
+        let a = q * sphi + r * cphi;
+        let b = q * cphi - r * sphi;
+        let c2 = cth * cth;
+        let (phid, thetad) = (ang.x, ang.y);
+        Eta::new(
+            lin.x,
+            lin.y,
+            lin.z,
+            phid * b * tth + thetad * a / c2,
+            -phid * a,
+            phid * b / cth + thetad * a * sth / c2,
+        )
+    }
 }
 
 #[cfg(test)]
@@ -202,5 +268,20 @@ mod tests {
         use std::f64::consts::PI;
         assert_relative_eq!(unwrap_near(-PI + 0.1, PI - 0.1), PI + 0.1, epsilon = 1e-12);
         assert_relative_eq!(unwrap_near(0.2, 4.0 * PI), 4.0 * PI + 0.2, epsilon = 1e-12);
+    }
+    #[test]
+    fn j_dot_nu_matches_the_kinematics_crate() {
+        for &(phi, theta, psi) in &[(0.3, -0.4, 0.8), (1.0, 0.78, -2.0), (-2.5, 1.2, 3.0)] {
+            let eta = Eta::new(1.0, 2.0, 3.0, phi, theta, psi);
+            let nu = Nu::new(1.2, -0.3, 0.2, 0.4, -0.5, 0.3);
+            let att = Attitude::new(phi, theta, psi);
+            let (v, w) = (
+                Vec3::new(nu[0], nu[1], nu[2]),
+                Vec3::new(nu[3], nu[4], nu[5]),
+            );
+            let got = att.j_dot_nu(&v, &w, &(att.t * w));
+            let want = j_dot(&eta, &nu) * nu;
+            assert!((got - want).amax() < 1e-12, "{got:?} vs {want:?}");
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! Fixed-step open-loop runs: RK4 with the input held, optional disturbance, and the
 //! checks that stop a run before it writes a non-finite or singular row.
 
-use crate::forms::{QuaternionForm, Vec13, VehicleState};
+use crate::forms::{QuaternionForm, Vec13, VehicleState, sin_pitch};
 use crate::{DynamicsError, Remus};
 use auv_core::ControlInput;
 use auv_core::{Disturbance, Disturbed, Rk4};
@@ -141,8 +141,7 @@ pub fn simulate_open_loop_partial<D: Disturbance + ?Sized>(
         let t0 = (k - 1) as f64 * timing.step;
         x = rk4.step(&plant, t0, &x, input);
         let t = k as f64 * timing.step;
-        // −sin θ = R₃₁ = 2(ε₁ε₃ − ηε₂): the envelope check needs no trigonometry.
-        let sin_theta = -2.0 * (x[10] * x[12] - x[9] * x[11]);
+        let sin_theta = sin_pitch(&x);
         if !x.iter().all(|v| v.is_finite()) {
             let e = DynamicsError::NonFinite {
                 t,

@@ -245,7 +245,7 @@ fn earth_fixed_form_reproduces_body_dynamics() {
 }
 
 #[test]
-fn constant_current_reaches_drift_equilibrium_without_forces() {
+fn a_current_pushes_a_vehicle_at_rest_downstream() {
     // A neutral vehicle at rest in a current experiences only the relative-velocity drag:
     // it accelerates towards the current's velocity.
     let model = neutral_model();

@@ -3,10 +3,9 @@
 use crate::InputError;
 use crate::scenario::{DEFAULT_SCENARIO, ScenarioFile};
 use anyhow::Context;
-use auv_core::VehicleSnapshot;
-use auv_dynamics::kinematics::rotation_zyx;
+use auv_core::VehicleDynamics;
 use auv_dynamics::sim::{DEFAULT_PITCH_LIMIT, Sample, simulate_open_loop_partial};
-use auv_dynamics::{Remus, VehicleState};
+use auv_dynamics::{EulerForm, Remus};
 use disturbances::{DisturbanceConfig, DisturbanceSet, Preset};
 use std::io::Write;
 use std::path::PathBuf;
@@ -71,7 +70,9 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         DEFAULT_PITCH_LIMIT,
     )
     .map_err(InputError::from_display)?;
-    let extra = args.disturbance_columns.then_some(&run.disturbance);
+    let extra = args
+        .disturbance_columns
+        .then_some((&run.disturbance, &plant));
     let mut text = String::with_capacity(samples.len() * 400);
     text.push_str(CSV_HEADER);
     if extra.is_some() {
@@ -128,23 +129,15 @@ fn effective_disturbances(
     c
 }
 
-/// The kinematic snapshot of a state, for evaluating the disturbance at an output row.
-fn snapshot(s: &VehicleState) -> VehicleSnapshot {
-    VehicleSnapshot {
-        position: s.eta.fixed_rows::<3>(0).into_owned(),
-        rotation: rotation_zyx(s.eta[3], s.eta[4], s.eta[5]),
-        nu: s.nu,
-    }
-}
-
-fn write_row(out: &mut String, s: &Sample, disturbance: Option<&DisturbanceSet>) {
+fn write_row(out: &mut String, s: &Sample, disturbance: Option<(&DisturbanceSet, &Remus)>) {
     out.push_str(&fmt_f64((s.t * 1e9).round() / 1e9));
     for v in s.state.eta.iter().chain(s.state.nu.iter()) {
         out.push(',');
         out.push_str(&fmt_f64(*v));
     }
-    if let Some(d) = disturbance {
-        for v in d.columns(s.t, &snapshot(&s.state)) {
+    if let Some((d, plant)) = disturbance {
+        let snapshot = EulerForm(plant).snapshot(&s.state.to_euler_vector());
+        for v in d.columns(s.t, &snapshot) {
             out.push(',');
             out.push_str(&fmt_f64(v));
         }

@@ -21,7 +21,7 @@ use auv_core::{
     ControlInput, Controller, Disturbance, Disturbed, Environment, Measurement, Reference,
     ReferencePoint, Rk4, Tau, VehicleDynamics, VehicleSnapshot, tracking_error,
 };
-use auv_dynamics::forms::Vec13;
+use auv_dynamics::forms::{Vec13, sin_pitch};
 use auv_dynamics::{QuaternionForm, Remus, VehicleState};
 use serde::Serialize;
 
@@ -367,8 +367,7 @@ where
             stop = Some((t_next, "the vehicle state became non-finite".into()));
             break;
         }
-        // −sin θ = R₃₁ = 2(ε₁ε₃ − ηε₂).
-        let sin_theta = -2.0 * (x[10] * x[12] - x[9] * x[11]);
+        let sin_theta = sin_pitch(&x);
         if sin_theta.abs() >= sin_limit {
             stop = Some((
                 t_next,

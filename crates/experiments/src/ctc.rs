@@ -192,15 +192,8 @@ pub(crate) fn validate_tau_max(tau_max: &Tau) -> Result<(), ExperimentError> {
 /// if ρ > 1 returns (τ/ρ, true), else (τ, false).
 #[inline]
 pub fn saturate_direction(tau: &Tau, tau_max: &Tau) -> (Tau, bool) {
-    let mut rho = 0.0f64;
-    for i in 0..6 {
-        rho = rho.max(tau[i].abs() / tau_max[i]);
-    }
-    if rho > 1.0 {
-        (tau / rho, true)
-    } else {
-        (*tau, false)
-    }
+    let (scaled, rho) = auv_core::saturate_direction(tau, tau_max);
+    (scaled, rho > 1.0)
 }
 
 impl Controller for ComputedTorque {

@@ -3,10 +3,11 @@
 use crate::gains::{GainFormula, N2_COEFFICIENT_PROOF, StGains, n1, n2, st_gains};
 use crate::{AnsError, AnsParams};
 use auv_core::{
-    ControlInput, ControlOutput, Controller, Eta, Mat3, Mat6, Measurement, Reference, Tau, Vec3,
-    tracking_error,
+    ControlInput, ControlOutput, Controller, Eta, Mat6, Measurement, Reference, Tau, Vec3,
+    saturate_direction, tracking_error,
 };
 use auv_dynamics::Remus;
+use auv_dynamics::kinematics::Attitude;
 use rbf_network::{AdaptationLaw, Grid2Network};
 
 /// Gaussian nodes per network input: each network is a `RBF_NODES` × `RBF_NODES` grid.
@@ -274,92 +275,6 @@ impl AnsController {
     }
 }
 
-/// The attitude-dependent matrices of one control step, from one evaluation of sin/cos.
-struct Attitude {
-    r: Mat3,
-    t: Mat3,
-    t_inv: Mat3,
-    sphi: f64,
-    cphi: f64,
-    sth: f64,
-    cth: f64,
-}
-
-impl Attitude {
-    /// R(Θ), T(Θ), T(Θ)⁻¹ (Fossen 2011, eqs. 2.18, 2.28–2.29).
-    #[inline]
-    fn new(phi: f64, theta: f64, psi: f64) -> Self {
-        let (sphi, cphi) = phi.sin_cos();
-        let (sth, cth) = theta.sin_cos();
-        let (spsi, cpsi) = psi.sin_cos();
-        let r = Mat3::new(
-            cpsi * cth,
-            -spsi * cphi + cpsi * sth * sphi,
-            spsi * sphi + cpsi * cphi * sth,
-            spsi * cth,
-            cpsi * cphi + sphi * sth * spsi,
-            -cpsi * sphi + sth * spsi * cphi,
-            -sth,
-            cth * sphi,
-            cth * cphi,
-        );
-        let tth = sth / cth;
-        let t = Mat3::new(
-            1.0,
-            sphi * tth,
-            cphi * tth,
-            0.0,
-            cphi,
-            -sphi,
-            0.0,
-            sphi / cth,
-            cphi / cth,
-        );
-        let t_inv = Mat3::new(
-            1.0,
-            0.0,
-            -sth,
-            0.0,
-            cphi,
-            cth * sphi,
-            0.0,
-            -sphi,
-            cth * cphi,
-        );
-        Self {
-            r,
-            t,
-            t_inv,
-            sphi,
-            cphi,
-            sth,
-            cth,
-        }
-    }
-
-    /// J̇(η, ν)ν = [R (ω × v); Ṫ ω] with Ṫ = ∂T/∂φ φ̇ + ∂T/∂θ θ̇ (pure kinematics), reusing
-    /// this step's sin/cos; `ang` = T ω = (φ̇, θ̇, ψ̇).
-    #[inline]
-    fn j_dot_nu(&self, v: &Vec3, w: &Vec3, ang: &Vec3) -> Eta {
-        let lin = self.r * w.cross(v);
-        let (sphi, cphi, sth, cth) = (self.sphi, self.cphi, self.sth, self.cth);
-        let (q, r) = (w.y, w.z);
-        let tth = sth / cth;
-        let a = q * sphi + r * cphi;
-        let b = q * cphi - r * sphi;
-        let c2 = cth * cth;
-        let (phid, thetad) = (ang.x, ang.y);
-        Eta::new(
-            lin.x,
-            lin.y,
-            lin.z,
-            phid * b * tth + thetad * a / c2,
-            -phid * a,
-            phid * b / cth + thetad * a * sth / c2,
-        )
-    }
-}
-
 impl Controller for AnsController {
     fn name(&self) -> &str {
         "ans"
@@ -462,15 +377,11 @@ impl Controller for AnsController {
         let vl = r.transpose() * Vec3::new(v[0], v[1], v[2]);
         let va = t_inv * Vec3::new(v[3], v[4], v[5]);
         let tau_raw = self.m0 * Tau::new(vl.x, vl.y, vl.z, va.x, va.y, va.z);
-        // 8. Direction-preserving saturation.
-        let rho = (0..6)
-            .map(|i| tau_raw[i].abs() / st.tau_max[i])
-            .fold(0.0, f64::max);
+        // 8. Direction-preserving saturation (a non-finite demand is replaced by zero).
+        let (scaled, rho) = saturate_direction(&tau_raw, &st.tau_max);
         let saturated = rho > 1.0 || !rho.is_finite();
-        let tau = if rho > 1.0 && rho.is_finite() {
-            tau_raw / rho
-        } else if rho.is_finite() {
-            tau_raw
+        let tau = if rho.is_finite() {
+            scaled
         } else {
             Tau::zeros()
         };
@@ -506,28 +417,6 @@ impl Controller for AnsController {
         ControlOutput {
             input: ControlInput::Generalized(tau),
             saturated,
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use auv_core::Nu;
-
-    #[test]
-    fn j_dot_nu_matches_the_kinematics_crate() {
-        for &(phi, theta, psi) in &[(0.3, -0.4, 0.8), (1.0, 0.78, -2.0), (-2.5, 1.2, 3.0)] {
-            let eta = Eta::new(1.0, 2.0, 3.0, phi, theta, psi);
-            let nu = Nu::new(1.2, -0.3, 0.2, 0.4, -0.5, 0.3);
-            let att = Attitude::new(phi, theta, psi);
-            let (v, w) = (
-                Vec3::new(nu[0], nu[1], nu[2]),
-                Vec3::new(nu[3], nu[4], nu[5]),
-            );
-            let got = att.j_dot_nu(&v, &w, &(att.t * w));
-            let want = auv_dynamics::kinematics::j_dot(&eta, &nu) * nu;
-            assert!((got - want).amax() < 1e-12, "{got:?} vs {want:?}");
         }
     }
 }
