@@ -101,6 +101,37 @@ fn bench(c: &mut Criterion) {
             black_box(r.metrics.cost)
         })
     });
+    // The floor under any controller: the ANS run's forces replayed open loop (the same
+    // trajectory bit for bit; plant, disturbance set, measurement, reference and metrics only).
+    let mut record = experiments::ForceRecord::default();
+    ans.reset();
+    run_closed_loop(
+        &plant,
+        &run.disturbance,
+        ans.as_mut(),
+        &traj,
+        &settings,
+        &mut record,
+    )
+    .expect("run");
+    let mut replay = experiments::Replay::new(record, settings.step).expect("replay");
+    g.bench_function(
+        "replayed ans forces paper 20 s, paper preset, held per step",
+        |b| {
+            b.iter(|| {
+                let r = run_closed_loop(
+                    &plant,
+                    &run.disturbance,
+                    &mut replay,
+                    &traj,
+                    &settings,
+                    &mut (),
+                )
+                .expect("run");
+                black_box(r.metrics.cost)
+            })
+        },
+    );
     g.finish();
 }
 

@@ -1,17 +1,28 @@
-//! Runs the 20-s case-1 closed loop many times (for `perf record`): the yardstick, with the
-//! `paper` preset held per step when given the argument `paper`, otherwise undisturbed.
+//! Runs the 20-s case-1 closed loop many times (for profilers: callgrind, `perf record`).
+//! Arguments: `paper` holds the `paper` preset (seed 7) per step, otherwise undisturbed; a
+//! controller name (`ans`, `ctc`, … from `experiments::controllers::CONTROLLER_NAMES`;
+//! default `ctc`, the computed-torque yardstick); a run count (default 500); `replay`: run
+//! the controller once, record its force at every step, and time the loop with a controller
+//! that replays that record (the same trajectory and cost, the controller's own cost
+//! removed: what plant, disturbance and loop take alone).
 //!
-//! `cargo run --release -p experiments --example loop_profile -- paper`
+//! `cargo run --release -p experiments --example loop_profile -- paper ans 500`
 
 use auv_core::NoDisturbance;
 use auv_dynamics::Remus;
 use disturbances::{DisturbanceConfig, Preset};
 use experiments::{
-    ClosedLoopSettings, ComputedTorque, DEFAULT_TAU_MAX, Trajectory, run_closed_loop,
+    ClosedLoopSettings, DEFAULT_TAU_MAX, ForceRecord, Replay, Trajectory, run_closed_loop,
 };
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let disturbed = std::env::args().nth(1).as_deref() == Some("paper");
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let disturbed = args.iter().any(|a| a == "paper");
+    let runs: usize = args.iter().find_map(|a| a.parse().ok()).unwrap_or(500);
+    let name = args
+        .iter()
+        .find(|a| experiments::controllers::CONTROLLER_NAMES.contains(&a.as_str()))
+        .map_or("ctc", String::as_str);
     let nominal = Remus::prestero();
     let traj = Trajectory::by_name("paper")?;
     let settings = ClosedLoopSettings::for_trajectory(&traj);
@@ -19,19 +30,67 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .resolve()?
         .realise(nominal.params(), settings.duration + 1.0)?;
     let plant = Remus::new(run.plant.clone())?;
-    let mut c = ComputedTorque::new(nominal.clone(), 5.0, settings.step, DEFAULT_TAU_MAX)?;
+    let mut c =
+        experiments::controllers::build(name, None, &nominal, settings.step, DEFAULT_TAU_MAX)?;
+    if args.iter().any(|a| a == "replay") {
+        let mut rec = ForceRecord::default();
+        let r0 = if disturbed {
+            run_closed_loop(
+                &plant,
+                &run.disturbance,
+                c.as_mut(),
+                &traj,
+                &settings,
+                &mut rec,
+            )?
+        } else {
+            run_closed_loop(
+                &nominal,
+                &NoDisturbance,
+                c.as_mut(),
+                &traj,
+                &settings,
+                &mut rec,
+            )?
+        };
+        println!("{name}: cost {:.12} (recorded)", r0.cost());
+        c = Box::new(Replay::new(rec, settings.step)?);
+    }
     let mut best = f64::INFINITY;
     let mut sum = 0.0;
-    for _ in 0..500 {
+    for _ in 0..runs {
+        c.reset();
         let t0 = std::time::Instant::now();
         let r = if disturbed {
-            run_closed_loop(&plant, &run.disturbance, &mut c, &traj, &settings, &mut ())?
+            run_closed_loop(
+                &plant,
+                &run.disturbance,
+                c.as_mut(),
+                &traj,
+                &settings,
+                &mut (),
+            )?
         } else {
-            run_closed_loop(&nominal, &NoDisturbance, &mut c, &traj, &settings, &mut ())?
+            run_closed_loop(
+                &nominal,
+                &NoDisturbance,
+                c.as_mut(),
+                &traj,
+                &settings,
+                &mut (),
+            )?
         };
         best = best.min(t0.elapsed().as_secs_f64());
         sum += r.cost();
     }
-    println!("best {:.3} ms per run (checksum {sum:.6})", best * 1e3);
+    println!(
+        "{name} {}: best {:.3} ms per run of {runs} (checksum {sum:.12})",
+        if disturbed {
+            "paper preset"
+        } else {
+            "undisturbed"
+        },
+        best * 1e3
+    );
     Ok(())
 }

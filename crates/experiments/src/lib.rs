@@ -14,7 +14,8 @@
 //!   the one path through which `track` and `tune` evaluate a controller;
 //! * [`tuning`]: closed-loop tuning, a controller's tunable vector as an optimiser's problem
 //!   (ANSIGWO = ANS tuned by IGWO, ANFSGA = ANFS tuned by GA);
-//! * [`compare`]: the paper's controller comparison (Table 2, eq. 64) in its quick form.
+//! * [`compare`]: the paper's controller comparison (Table 2, eq. 64) in its quick form;
+//! * [`replay`]: a recorded force sequence played back open loop ([`Replay`]).
 //!
 //! Choices and measured figures: `docs/experiments.md`.
 
@@ -26,6 +27,7 @@ pub mod ctc;
 mod error;
 pub mod metrics;
 pub mod reference;
+pub mod replay;
 pub mod tuning;
 
 pub use case::Case;
@@ -38,6 +40,7 @@ pub use ctc::{ComputedTorque, saturate_direction};
 pub use error::ExperimentError;
 pub use metrics::{Metrics, MetricsAccumulator};
 pub use reference::{PaperCase1, Prefilter, Spiral, StraightLine, Trajectory};
+pub use replay::{ForceRecord, Replay};
 pub use tuning::{TuneReport, TuneSettings, TuningProblem, tune};
 
 /// The crate's error type under its conventional name.
