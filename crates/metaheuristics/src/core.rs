@@ -199,14 +199,68 @@ pub fn clip_rows(bounds: &Bounds, x: &mut [f64]) {
 /// above `u` becomes `(prev + u)/2`, where `prev` is the agent's previous position.
 #[inline]
 pub fn midpoint_repair(bounds: &Bounds, y: &mut [f64], prev: &[f64]) {
-    for (k, v) in y.iter_mut().enumerate() {
-        let (l, u) = (bounds.lower()[k], bounds.upper()[k]);
-        if v.is_nan() {
-            *v = prev[k];
-        } else if *v < l {
-            *v = 0.5 * (prev[k] + l);
+    // Branch-free (vectorisable) selects; the same values as the rule above.
+    let (lower, upper) = (bounds.lower(), bounds.upper());
+    for (((v, &p), &l), &u) in y.iter_mut().zip(prev).zip(lower).zip(upper) {
+        let below = 0.5 * (p + l);
+        let above = 0.5 * (p + u);
+        let r = if *v < l {
+            below
         } else if *v > u {
-            *v = 0.5 * (prev[k] + u);
+            above
+        } else {
+            *v
+        };
+        *v = if v.is_nan() { p } else { r };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn repairs_match_their_reference_rules() {
+        let b = Bounds::new(vec![-1.0, 0.5, -3.0], vec![1.0, 2.0, -2.0]).unwrap();
+        let mut r = Rng::seed_from_u64(2);
+        for _ in 0..20_000 {
+            let mut y: Vec<f64> = (0..3).map(|_| r.range(-5.0, 5.0)).collect();
+            if r.uniform() < 0.1 {
+                y[r.below(3)] = f64::NAN;
+            }
+            let prev: Vec<f64> = (0..3)
+                .map(|k| r.range(b.lower()[k], b.upper()[k]))
+                .collect();
+            // Midpoint repair, branchy reference.
+            let mut want = y.clone();
+            for (k, v) in want.iter_mut().enumerate() {
+                let (l, u) = (b.lower()[k], b.upper()[k]);
+                if v.is_nan() {
+                    *v = prev[k];
+                } else if *v < l {
+                    *v = 0.5 * (prev[k] + l);
+                } else if *v > u {
+                    *v = 0.5 * (prev[k] + u);
+                }
+            }
+            let mut got = y.clone();
+            midpoint_repair(&b, &mut got, &prev);
+            assert_eq!(
+                got.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                want.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            );
+            // Clip: clamp, NaN to the centre.
+            let mut got = y.clone();
+            b.clip(&mut got);
+            for k in 0..3 {
+                let (l, u) = (b.lower()[k], b.upper()[k]);
+                let want = if y[k].is_nan() {
+                    0.5 * (l + u)
+                } else {
+                    y[k].max(l).min(u)
+                };
+                assert_eq!(got[k].to_bits(), want.to_bits());
+            }
         }
     }
 }

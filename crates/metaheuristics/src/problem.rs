@@ -76,9 +76,11 @@ impl Bounds {
     /// Clips `x` into the box componentwise; NaN components go to the box centre.
     #[inline]
     pub fn clip(&self, x: &mut [f64]) {
-        // Branch-free (vectorisable): clamp, then select the centre for NaN.
+        // Branch-free (vectorisable): clamp by two compare-selects (one `maxpd`/`minpd`
+        // each: unlike `f64::max` they need no NaN fix-up), then the centre for NaN.
         for ((v, &l), &u) in x.iter_mut().zip(&self.lower).zip(&self.upper) {
-            let c = v.max(l).min(u);
+            let c = if *v > l { *v } else { l };
+            let c = if c < u { c } else { u };
             *v = if v.is_nan() { 0.5 * (l + u) } else { c };
         }
     }

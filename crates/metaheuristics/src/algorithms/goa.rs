@@ -88,6 +88,12 @@ pub struct GoaState {
     xt: Vec<f64>,
     dist: Vec<f64>,
     force: Vec<f64>,
+    #[serde(default)]
+    work_a: Vec<f64>,
+    #[serde(default)]
+    work_b: Vec<f64>,
+    #[serde(default)]
+    work_c: Vec<f64>,
     /// Chebyshev coefficients of `s(2 + m)` (empty: evaluate `s` exactly).
     cheb: Vec<f64>,
 }
@@ -162,6 +168,60 @@ impl ForceTable {
         })
     }
 
+    /// `force[p] = s(2 + (r mod 2)) / (r + ε)` with `r = √dist2[p]`, for every `p`: the
+    /// same operations as [`ForceTable::eval`] element by element, run over all elements
+    /// one Clenshaw step at a time (`b1`, `b2`: scratch of the same length).
+    /// `dist2` is overwritten with the distances `r`.
+    fn eval_lockstep(
+        &self,
+        dist2: &mut [f64],
+        force: &mut [f64],
+        [b1, b2, t2]: [&mut Vec<f64>; 3],
+    ) {
+        let len = dist2.len();
+        let (force, b1, b2) = (&mut force[..len], &mut b1[..len], &mut b2[..len]);
+        // `force` holds t = (r mod 2) − 1 during the recurrence.
+        for (t, dd) in force.iter_mut().zip(dist2.iter_mut()) {
+            let r = dd.sqrt();
+            *dd = r;
+            *t = mod2(r) - 1.0;
+        }
+        let t2 = &mut t2[..len];
+        for (t2, &t) in t2.iter_mut().zip(force.iter()) {
+            *t2 = 2.0 * t;
+        }
+        // b0 = c_k + 2t·b1 − b2 from b1 = b2 = 0. The first two steps are written out
+        // (the same operations with the zeros as constants: no arrays to clear);
+        // afterwards b0 is written over b2 and the roles of b1 and b2 swap.
+        let mut ks = self.c[1..].iter().rev();
+        let (Some(&k1), Some(&k2)) = (ks.next(), ks.next()) else {
+            unreachable!("CHEB_DEGREE >= 2")
+        };
+        for (b, &t2) in b1.iter_mut().zip(t2.iter()) {
+            *b = k1 + t2 * 0.0 - 0.0;
+        }
+        for ((o, &b), &t2) in b2.iter_mut().zip(b1.iter()).zip(t2.iter()) {
+            *o = k2 + t2 * b - 0.0;
+        }
+        let (mut cur, mut old) = (b2, b1);
+        for &ck in ks {
+            for ((o, &b), &t2) in old.iter_mut().zip(cur.iter()).zip(t2.iter()) {
+                *o = ck + t2 * b - *o;
+            }
+            std::mem::swap(&mut cur, &mut old);
+        }
+        let c0 = self.c[0];
+        for (((f, &b1), &b2), &r) in force
+            .iter_mut()
+            .zip(cur.iter())
+            .zip(old.iter())
+            .zip(&*dist2)
+        {
+            let t = *f;
+            *f = (c0 + t * b1 - b2) / (r + f64::EPSILON);
+        }
+    }
+
     /// `s(2 + m)`, `m ∈ [0, 2]`.
     #[inline(always)]
     fn eval(&self, m: f64) -> f64 {
@@ -229,8 +289,11 @@ impl Solver for Goa {
             cand: vec![0.0; n * d],
             cand_f: vec![0.0; n],
             xt: vec![0.0; n * d],
-            dist: vec![0.0; n],
-            force: vec![0.0; n],
+            dist: Vec::new(),
+            force: Vec::new(),
+            work_a: Vec::new(),
+            work_b: Vec::new(),
+            work_c: Vec::new(),
             cheb: ForceTable::new(self).map_or(Vec::new(), |t| t.c.to_vec()),
             pop,
         }
@@ -256,50 +319,71 @@ impl Solver for Goa {
         };
         let table = ForceTable::from_coefficients(&s.cheb);
         // Pairwise terms, each pair once: s(·) is symmetric and the unit vector antisymmetric.
+        // Per block of coordinates, the distances and forces of all `N(N−1)/2` pairs
+        // (`i < j`, by `i` then `j`) are computed first, side by side (the Chebyshev
+        // recurrence of many pairs in lockstep instead of one long dependency chain per
+        // pair), then the terms are accumulated in the same order as pair by pair.
+        let pairs = n * n.saturating_sub(1) / 2;
+        for v in [
+            &mut s.dist,
+            &mut s.force,
+            &mut s.work_a,
+            &mut s.work_b,
+            &mut s.work_c,
+        ] {
+            v.resize(pairs, 0.0);
+        }
         let mut k0 = 0;
         while k0 < d {
             let k1 = (k0 + block).min(d);
-            for i in 0..n.saturating_sub(1) {
-                let m = n - i - 1;
-                let dist = &mut s.dist[..m];
-                dist.fill(0.0);
-                for k in k0..k1 {
-                    let col = &s.xt[k * n..(k + 1) * n];
+            let dist = &mut s.dist[..pairs];
+            for k in k0..k1 {
+                let col = &s.xt[k * n..(k + 1) * n];
+                // The first coordinate starts the sums from 0 (no array to clear).
+                let first = k == k0;
+                let mut off = 0;
+                for i in 0..n.saturating_sub(1) {
+                    let m = n - i - 1;
                     let xi = col[i];
-                    for (d2, &xj) in dist.iter_mut().zip(&col[i + 1..]) {
+                    for (d2, &xj) in dist[off..off + m].iter_mut().zip(&col[i + 1..]) {
                         let diff = xj - xi;
-                        *d2 += diff * diff;
+                        let acc = if first { 0.0 } else { *d2 };
+                        *d2 = acc + diff * diff;
+                    }
+                    off += m;
+                }
+            }
+            let force = &mut s.force[..pairs];
+            match &table {
+                Some(t) => {
+                    t.eval_lockstep(dist, force, [&mut s.work_a, &mut s.work_b, &mut s.work_c])
+                }
+                None => {
+                    for (f, dd) in force.iter_mut().zip(dist.iter()) {
+                        let r = dd.sqrt();
+                        *f = self.s(2.0 + r % 2.0) / (r + f64::EPSILON);
                     }
                 }
-                let force = &mut s.force[..m];
-                match &table {
-                    Some(t) => {
-                        for (f, dd) in force.iter_mut().zip(dist.iter_mut()) {
-                            let r = dd.sqrt();
-                            *dd = r;
-                            *f = t.eval(mod2(r)) / (r + f64::EPSILON);
-                        }
-                    }
-                    None => {
-                        for (f, dd) in force.iter_mut().zip(dist.iter_mut()) {
-                            let r = dd.sqrt();
-                            *dd = r;
-                            *f = self.s(2.0 + r % 2.0) / (r + f64::EPSILON);
-                        }
-                    }
-                }
-                for k in k0..k1 {
-                    let coef = c * 0.5 * (hi[k] - lo[k]);
-                    let (head, tail) = s.xt[k * n..(k + 1) * n].split_at(i + 1);
+            }
+            let force = &s.force[..pairs];
+            for k in k0..k1 {
+                let coef = c * 0.5 * (hi[k] - lo[k]);
+                let col = &s.xt[k * n..(k + 1) * n];
+                let soc = &mut s.social[k * n..(k + 1) * n];
+                let mut off = 0;
+                for i in 0..n.saturating_sub(1) {
+                    let m = n - i - 1;
+                    let (head, tail) = col.split_at(i + 1);
                     let xi = head[i];
-                    let (sh, st) = s.social[k * n..(k + 1) * n].split_at_mut(i + 1);
+                    let (sh, st) = soc.split_at_mut(i + 1);
                     let mut acc = 0.0;
-                    for ((sj, &xj), &f) in st.iter_mut().zip(tail).zip(force.iter()) {
+                    for ((sj, &xj), &f) in st.iter_mut().zip(tail).zip(&force[off..off + m]) {
                         let term = coef * f * (xj - xi);
                         *sj -= term;
                         acc += term;
                     }
                     sh[i] += acc;
+                    off += m;
                 }
             }
             k0 = k1;
@@ -367,6 +451,32 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn lockstep_equals_pairwise() {
+        // The lockstep evaluation gives bit for bit the values of the per-pair one.
+        let goa = Goa::default();
+        let t = ForceTable::new(&goa).unwrap();
+        let mut r = crate::rng::Rng::seed_from_u64(8);
+        let mut d2: Vec<f64> = (0..301).map(|_| r.range(0.0, 40.0).powi(2)).collect();
+        d2[0] = 0.0;
+        let want: Vec<f64> = d2
+            .iter()
+            .map(|v| {
+                let r = v.sqrt();
+                t.eval(mod2(r)) / (r + f64::EPSILON)
+            })
+            .collect();
+        let mut got = vec![0.0; d2.len()];
+        let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
+        for w in [&mut a, &mut b, &mut c] {
+            w.resize(d2.len(), 0.0);
+        }
+        t.eval_lockstep(&mut d2, &mut got, [&mut a, &mut b, &mut c]);
+        for (g, w) in got.iter().zip(&want) {
+            assert_eq!(g.to_bits(), w.to_bits());
         }
     }
 

@@ -135,9 +135,21 @@ pub(crate) fn gwo_move(
     clip: Option<&Bounds>,
 ) {
     let d = pop.d;
-    rand.resize(6 * pop.n * d, 0.0);
+    let m = 6 * pop.n * d;
+    rand.resize(m + 3 * d, 0.0);
+    let (rand, two_x) = rand.split_at_mut(m);
     rng.fill_uniform(rand);
     let (xa, xb, xd) = (leaders.row(0), leaders.row(1), leaders.row(2));
+    // `C·X_L = (2r)·X_L` is computed as `r·(2X_L)`: the same exact product (doubling is
+    // exact), so the same rounded value, with `2X_L` formed once per iteration.
+    let (x2a, rest) = two_x.split_at_mut(d);
+    let (x2b, x2d) = rest.split_at_mut(d);
+    for k in 0..d {
+        x2a[k] = 2.0 * xa[k];
+        x2b[k] = 2.0 * xb[k];
+        x2d[k] = 2.0 * xd[k];
+    }
+    let (x2a, x2b, x2d) = (&*x2a, &*x2b, &*x2d);
     let two_a = 2.0 * a;
     let third = 1.0 / 3.0;
     for ((xi, yi), r) in pop
@@ -154,9 +166,9 @@ pub(crate) fn gwo_move(
         for k in 0..d {
             let x = xi[k];
             // A = a(2r − 1) = 2a·r − a, C = 2r.
-            let ya = xa[k] - (two_a * ra_a[k] - a) * (2.0 * rc_a[k] * xa[k] - x).abs();
-            let yb = xb[k] - (two_a * ra_b[k] - a) * (2.0 * rc_b[k] * xb[k] - x).abs();
-            let yd = xd[k] - (two_a * ra_d[k] - a) * (2.0 * rc_d[k] * xd[k] - x).abs();
+            let ya = xa[k] - (two_a * ra_a[k] - a) * (rc_a[k] * x2a[k] - x).abs();
+            let yb = xb[k] - (two_a * ra_b[k] - a) * (rc_b[k] * x2b[k] - x).abs();
+            let yd = xd[k] - (two_a * ra_d[k] - a) * (rc_d[k] * x2d[k] - x).abs();
             yi[k] = (ya + yb + yd) * third;
         }
         if let Some(b) = clip {
@@ -256,7 +268,7 @@ fn gwo_init(pop: Population, mode: LeaderMode) -> GwoState {
         cand_f: vec![0.0; n],
         accept_u: vec![0.0; n],
         order,
-        rand: Vec::with_capacity(6 * n * d),
+        rand: Vec::with_capacity(6 * n * d + 3 * d),
         pop,
     }
 }

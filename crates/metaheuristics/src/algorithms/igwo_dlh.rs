@@ -45,6 +45,9 @@ pub struct IgwoDlhState {
     nbh: Vec<usize>,
     order: Vec<usize>,
     rand: Vec<f64>,
+    /// The DLH uniforms (kept apart from the GWO ones so neither buffer is resized).
+    #[serde(default)]
+    rand_dlh: Vec<f64>,
 }
 
 impl SolverState for IgwoDlhState {
@@ -100,7 +103,8 @@ impl Solver for IgwoDlh {
             perm: (0..n).collect(),
             nbh: Vec::with_capacity(n),
             order: Vec::with_capacity(n),
-            rand: Vec::with_capacity(6 * n * d),
+            rand: Vec::with_capacity(6 * n * d + 3 * d),
+            rand_dlh: vec![0.0; 2 * n * d],
             pop,
         }
     }
@@ -125,15 +129,15 @@ impl Solver for IgwoDlh {
         }
         ctx.rng.shuffle(&mut s.perm);
         // Per wolf and dimension: one uniform picks the neighbour, one is `r`.
-        s.rand.resize(2 * n * d, 0.0);
-        ctx.rng.fill_uniform(&mut s.rand);
+        s.rand_dlh.resize(2 * n * d, 0.0);
+        ctx.rng.fill_uniform(&mut s.rand_dlh);
         for i in 0..n {
             let xi = s.pop.row(i);
             let r2 = dist2(xi, &g[i * d..(i + 1) * d]);
             s.nbh.clear();
             s.nbh.extend((0..n).filter(|&j| s.dist[i * n + j] <= r2));
             let xp = s.pop.row(s.perm[i]);
-            let (pick, r) = s.rand[2 * i * d..2 * (i + 1) * d].split_at(d);
+            let (pick, r) = s.rand_dlh[2 * i * d..2 * (i + 1) * d].split_at(d);
             let hi = &mut h[i * d..(i + 1) * d];
             let m = s.nbh.len();
             for k in 0..d {
