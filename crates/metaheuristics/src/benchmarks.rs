@@ -78,7 +78,31 @@ impl Function {
     }
 
     /// Value at `z` (unshifted coordinates).
+    ///
+    /// Runs compiled for AVX2 when the CPU has it ([`crate::simd`]: the same value bit for
+    /// bit, twice the vector width for the polynomial kernels).
+    #[inline]
     pub fn eval(self, z: &[f64]) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::avx2_available() {
+            // SAFETY: `eval_avx2`'s only precondition is AVX2 support, checked on the line
+            // above; its body is safe code.
+            #[allow(unsafe_code)]
+            return unsafe { self.eval_avx2(z) };
+        }
+        self.eval_portable(z)
+    }
+
+    /// [`Function::eval_portable`] compiled with AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn eval_avx2(self, z: &[f64]) -> f64 {
+        self.eval_portable(z)
+    }
+
+    /// [`Function::eval`] for any CPU.
+    #[inline(always)]
+    fn eval_portable(self, z: &[f64]) -> f64 {
         let d = z.len() as f64;
         match self {
             Function::Sphere => z.iter().map(|v| v * v).sum(),
@@ -131,31 +155,44 @@ fn fast_cos_ok(z: &[f64]) -> bool {
 }
 
 /// `Σ g(z_k)` summed in eight interleaved lanes (then pairwise, then the remainder in
-/// index order), a fixed order. The values `g(z_k)` are first computed in one pass into a
-/// per-thread buffer: independent evaluations side by side keep the floating-point units
-/// busy (≈ 30 % faster for Rastrigin than evaluating `g` inside the summation loop) and
-/// give exactly the same sum.
+/// index order), a fixed order. The values `g(z_k)` are computed 32 at a time into a stack
+/// block before they are summed: independent evaluations side by side keep the
+/// floating-point units busy (evaluating `g` inside the summation loop leaves one long
+/// Horner chain per lane), and the sum is exactly the same.
 #[inline(always)]
 fn lane_sum(z: &[f64], g: impl Fn(f64) -> f64) -> f64 {
-    VALUES.with(|buf| {
-        let mut vals = buf.borrow_mut();
-        vals.clear();
-        vals.extend(z.iter().map(|&v| g(v)));
-        let mut acc = [0.0f64; 8];
-        let chunks = vals.chunks_exact(8);
-        let rem = chunks.remainder();
-        for c in chunks {
+    const BLOCK: usize = 32;
+    let mut acc = [0.0f64; 8];
+    let mut blocks = z.chunks_exact(BLOCK);
+    for b in &mut blocks {
+        let mut v = [0.0; BLOCK];
+        for (vi, &zi) in v.iter_mut().zip(b) {
+            *vi = g(zi);
+        }
+        for c in v.chunks_exact(8) {
             for j in 0..8 {
                 acc[j] += c[j];
             }
         }
-        let mut s =
-            ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
-        for &v in rem {
-            s += v;
+    }
+    let rest = blocks.remainder();
+    let mut v = [0.0; BLOCK];
+    for (vi, &zi) in v.iter_mut().zip(rest) {
+        *vi = g(zi);
+    }
+    let v = &v[..rest.len()];
+    let chunks = v.chunks_exact(8);
+    let rem = chunks.remainder();
+    for c in chunks {
+        for j in 0..8 {
+            acc[j] += c[j];
         }
-        s
-    })
+    }
+    let mut s = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+    for &x in rem {
+        s += x;
+    }
+    s
 }
 
 /// Taylor coefficients `(−1)^k/(2k)!` of `cos θ` in powers of `θ²`, `k = 0..=10`.
@@ -225,8 +262,6 @@ pub struct Benchmark {
 
 thread_local! {
     static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
-    /// The per-component values summed by [`lane_sum`].
-    static VALUES: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
 }
 
 impl Benchmark {
@@ -468,6 +503,28 @@ mod tests {
             .map(|v| v * v - 10.0 * (2.0 * PI * v).cos() + 10.0)
             .sum();
         assert!((Function::Rastrigin.eval(&z) - slow).abs() < 1e-11);
+    }
+
+    /// `lane_sum` adds in its documented order (eight lanes over chunks of 8 in index
+    /// order, the lanes pairwise, then the remainder), whatever the length.
+    #[test]
+    fn lane_sum_order() {
+        let mut rng = crate::rng::Rng::seed_from_u64(21);
+        for len in 0..=100 {
+            let z: Vec<f64> = (0..len).map(|_| rng.range(-5.12, 5.12)).collect();
+            let g = |v: f64| v * v - 10.0 * cos_2pi(v) + 10.0;
+            let mut acc = [0.0f64; 8];
+            let full = len / 8 * 8;
+            for (k, &v) in z[..full].iter().enumerate() {
+                acc[k % 8] += g(v);
+            }
+            let mut want =
+                ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+            for &v in &z[full..] {
+                want += g(v);
+            }
+            assert_eq!(lane_sum(&z, g).to_bits(), want.to_bits(), "len {len}");
+        }
     }
 
     #[test]

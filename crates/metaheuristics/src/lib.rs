@@ -44,6 +44,7 @@ mod error;
 mod executor;
 mod problem;
 pub mod rng;
+pub mod simd;
 pub mod study;
 
 pub use crate::algorithms::ga::{Crossover, Ga, GaState, Mutation};

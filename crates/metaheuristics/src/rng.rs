@@ -67,6 +67,28 @@ pub fn u64_to_unit_open0(u: u64) -> f64 {
     2.0 - f64::from_bits((u >> 12) | 0x3FF0_0000_0000_0000)
 }
 
+/// A probability `p` as the integer threshold `⌈p·2⁵²⌉` on the 52 bits of a uniform, for
+/// [`Rng::uniform_below`] (`u < p` exactly; `p ≤ 0` never, `p ≥ 1` always, NaN never).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct UnitThreshold(u64);
+
+impl UnitThreshold {
+    /// The threshold of probability `p`.
+    pub fn new(p: f64) -> Self {
+        const TWO52: f64 = 4_503_599_627_370_496.0;
+        // p·2⁵² is exact (a power-of-two scaling) for every p in the normal range, and
+        // m < x ⟺ m < ⌈x⌉ for an integer m; values beyond [0, 2⁵²] saturate.
+        let x = (p * TWO52).ceil();
+        Self(if x >= TWO52 {
+            1 << 52
+        } else if x > 0.0 {
+            x as u64
+        } else {
+            0
+        })
+    }
+}
+
 impl Rng {
     /// A generator seeded from a 64-bit seed: lane `l`'s state words are outputs
     /// `4l .. 4l + 3` of `ChaCha8Rng::seed_from_u64(seed)`.
@@ -90,11 +112,43 @@ impl Rng {
 
     /// Generates the next 32 words into the buffer: four steps of lane 0, then of lane 1,
     /// … (each lane's state stays in registers for its four steps).
+    /// Generates the next 32 words into the buffer (AVX2 build when available:
+    /// [`crate::simd`]; the same words bit for bit).
     #[inline(never)]
     fn refill(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::avx2_available() {
+            // SAFETY: `refill_avx2`'s only precondition is AVX2 support, checked on the
+            // line above; its body is safe code.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.refill_avx2();
+            }
+            return;
+        }
+        self.refill_portable();
+    }
+
+    /// [`Rng::refill_portable`] compiled with AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn refill_avx2(&mut self) {
+        self.refill_portable();
+    }
+
+    #[inline(always)]
+    fn refill_portable(&mut self) {
         let buf = &mut self.buf;
         Self::generate(&mut self.s, |i, w| buf[i] = w);
         self.pos = 0;
+    }
+
+    /// Whether this CPU runs the AVX2 build of the generator ([`crate::simd`]). The words
+    /// are integer arithmetic and the conversion is exact, so both builds give the same
+    /// values bit for bit (tested); only the speed differs.
+    #[inline]
+    pub fn uses_avx2() -> bool {
+        crate::simd::avx2_available()
     }
 
     /// Four steps of each of the eight lanes; `emit(i, word)` for `i = 0..32`.
@@ -152,7 +206,35 @@ impl Rng {
 
     /// Fills `out` with uniforms on `[0, 1)` (the values `out.len()` calls of
     /// [`Rng::uniform`] would give).
+    ///
+    /// On x86-64 CPUs with AVX2 (detected at run time, [`Rng::uses_avx2`]) the same code
+    /// runs compiled for AVX2: four 64-bit lanes per vector operation instead of two, the
+    /// same words and values bit for bit.
+    #[inline]
     pub fn fill_uniform(&mut self, out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::avx2_available() {
+            // SAFETY: `fill_uniform_avx2`'s only precondition is AVX2 support, checked on
+            // the line above; its body is safe code.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.fill_uniform_avx2(out);
+            }
+            return;
+        }
+        self.fill_uniform_portable(out);
+    }
+
+    /// [`Rng::fill_uniform_portable`] compiled with AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fill_uniform_avx2(&mut self, out: &mut [f64]) {
+        self.fill_uniform_portable(out);
+    }
+
+    /// The bulk fill for any CPU (the reference the AVX2 build must equal).
+    #[inline(always)]
+    fn fill_uniform_portable(&mut self, out: &mut [f64]) {
         let mut out = out;
         // Drain the buffer first, then generate whole blocks straight into `out`.
         if self.pos < BUF {
@@ -188,6 +270,14 @@ impl Rng {
     #[inline]
     pub fn uniform(&mut self) -> f64 {
         u64_to_unit(self.next_u64())
+    }
+
+    /// `self.uniform() < p`, decided on the integer bits without the conversion: the same
+    /// draw and the same outcome for every `p` (`u = m·2⁻⁵²` with `m` the top 52 bits, so
+    /// `u < p ⟺ m < ⌈p·2⁵²⌉`; [`UnitThreshold`] holds `⌈p·2⁵²⌉`).
+    #[inline]
+    pub fn uniform_below(&mut self, p: UnitThreshold) -> bool {
+        (self.next_u64() >> 12) < p.0
     }
 
     /// Uniform on `(0, 1]` (never 0: safe inside `ln(1/u)`).
@@ -267,6 +357,64 @@ mod tests {
         for x in &w {
             assert_eq!(*x, b.next_u64());
         }
+    }
+
+    /// The AVX2 build of the generator (used when this CPU has AVX2) and the portable one
+    /// give the same words and uniforms. (On a CPU without AVX2 both calls run the
+    /// portable code and the test only checks it against itself.)
+    #[test]
+    fn avx2_path_equals_portable() {
+        for seed in [0, 1, 77] {
+            let mut a = Rng::seed_from_u64(seed);
+            let mut b = a.clone();
+            for len in [1usize, 31, 32, 33, 100, 4500] {
+                let mut x = vec![0.0; len];
+                let mut y = vec![0.0; len];
+                a.fill_uniform(&mut x);
+                b.fill_uniform_portable(&mut y);
+                assert_eq!(x, y, "seed {seed} len {len}");
+                a.refill();
+                b.refill_portable();
+                assert_eq!(a, b);
+            }
+        }
+        // And the dispatch is what `uses_avx2` says (true on the machines we measure on).
+        let _ = Rng::uses_avx2();
+    }
+
+    /// `uniform_below(UnitThreshold::new(p))` is `uniform() < p` for every draw.
+    #[test]
+    fn uniform_below_is_the_comparison() {
+        let ps = [
+            0.0,
+            -0.5,
+            1.0,
+            1.5,
+            0.5,
+            1.0 / 30.0,
+            0.9,
+            1e-300,
+            f64::MIN_POSITIVE / 4.0,
+            1.0 - f64::EPSILON,
+            f64::NAN,
+        ];
+        let mut a = Rng::seed_from_u64(3);
+        let mut b = a.clone();
+        for i in 0..200_000 {
+            let p = if i % 3 == 0 {
+                ps[i % ps.len()]
+            } else {
+                b.clone().uniform()
+            };
+            assert_eq!(
+                a.uniform_below(UnitThreshold::new(p)),
+                b.uniform() < p,
+                "p = {p}"
+            );
+        }
+        // (Two p in three above are the next draw itself: u < u must be false.)
+        let u = 0.25;
+        assert_eq!(UnitThreshold::new(u).0, 1 << 50);
     }
 
     #[test]

@@ -2,7 +2,7 @@
 
 use crate::core::{Best, Context, Population, Solver, SolverState, sort_indices};
 use crate::error::{Error, Result};
-use crate::rng::Rng;
+use crate::rng::{Rng, UnitThreshold};
 use serde::{Deserialize, Serialize};
 
 /// Crossover operator.
@@ -204,24 +204,48 @@ impl Solver for Ga {
         let bounds = ctx.eval.bounds();
         let (lo, hi) = (bounds.lower(), bounds.upper());
         let rng = &mut *ctx.rng;
+        // Loop invariants hoisted (the same values as computed in place).
+        let sbx_exp = match self.crossover {
+            Crossover::Sbx { eta } => 1.0 / (eta + 1.0),
+            Crossover::Blend { .. } => 0.0,
+        };
+        let pm_exp = match self.mutation {
+            Mutation::Polynomial { eta } => 1.0 / (eta + 1.0),
+            Mutation::Gaussian { .. } => 0.0,
+        };
+        // `f64::clamp` without its argument check (lo ≤ hi holds for a validated box): the
+        // same value, NaN included.
+        let clamp = |y: f64, l: f64, u: f64| {
+            let c = if y < l { l } else { y };
+            if c > u { u } else { c }
+        };
+        // The Bernoulli draws on the integer bits (`Rng::uniform_below`: the same outcomes).
+        let (p_cross, p_half, p_mut) = (
+            UnitThreshold::new(self.crossover_prob),
+            UnitThreshold::new(0.5),
+            UnitThreshold::new(pm),
+        );
         let mut c = 0;
         while c < m {
             let p1 = tournament(&s.pop.f, self.tournament, rng);
             let p2 = tournament(&s.pop.f, self.tournament, rng);
             let two = c + 1 < m;
-            let cross = rng.uniform() < self.crossover_prob;
+            let cross = rng.uniform_below(p_cross);
+            let (x1, x2) = (&s.pop.x[p1 * d..][..d], &s.pop.x[p2 * d..][..d]);
+            let (child1, rest) = s.children[c * d..].split_at_mut(d);
+            let mut child2 = if two { Some(&mut rest[..d]) } else { None };
             for k in 0..d {
-                let (a, b) = (s.pop.x[p1 * d + k], s.pop.x[p2 * d + k]);
+                let (a, b) = (x1[k], x2[k]);
                 let (mut y1, mut y2) = (a, b);
                 if cross {
                     match self.crossover {
-                        Crossover::Sbx { eta } => {
-                            if rng.uniform() < 0.5 {
+                        Crossover::Sbx { .. } => {
+                            if rng.uniform_below(p_half) {
                                 let u = rng.uniform();
                                 let beta = if u <= 0.5 {
-                                    (2.0 * u).powf(1.0 / (eta + 1.0))
+                                    (2.0 * u).powf(sbx_exp)
                                 } else {
-                                    (1.0 / (2.0 * (1.0 - u))).powf(1.0 / (eta + 1.0))
+                                    (1.0 / (2.0 * (1.0 - u))).powf(sbx_exp)
                                 };
                                 y1 = 0.5 * ((1.0 + beta) * a + (1.0 - beta) * b);
                                 y2 = 0.5 * ((1.0 - beta) * a + (1.0 + beta) * b);
@@ -237,14 +261,14 @@ impl Solver for Ga {
                 }
                 let range = hi[k] - lo[k];
                 for y in [&mut y1, &mut y2] {
-                    if rng.uniform() < pm {
+                    if rng.uniform_below(p_mut) {
                         match self.mutation {
-                            Mutation::Polynomial { eta } => {
+                            Mutation::Polynomial { .. } => {
                                 let u = rng.uniform();
                                 let delta = if u < 0.5 {
-                                    (2.0 * u).powf(1.0 / (eta + 1.0)) - 1.0
+                                    (2.0 * u).powf(pm_exp) - 1.0
                                 } else {
-                                    1.0 - (2.0 * (1.0 - u)).powf(1.0 / (eta + 1.0))
+                                    1.0 - (2.0 * (1.0 - u)).powf(pm_exp)
                                 };
                                 *y += delta * range;
                             }
@@ -254,9 +278,9 @@ impl Solver for Ga {
                         }
                     }
                 }
-                s.children[c * d + k] = y1.clamp(lo[k], hi[k]);
-                if two {
-                    s.children[(c + 1) * d + k] = y2.clamp(lo[k], hi[k]);
+                child1[k] = clamp(y1, lo[k], hi[k]);
+                if let Some(ch2) = child2.as_deref_mut() {
+                    ch2[k] = clamp(y2, lo[k], hi[k]);
                 }
             }
             c += 2;

@@ -88,12 +88,6 @@ pub struct GoaState {
     xt: Vec<f64>,
     dist: Vec<f64>,
     force: Vec<f64>,
-    #[serde(default)]
-    work_a: Vec<f64>,
-    #[serde(default)]
-    work_b: Vec<f64>,
-    #[serde(default)]
-    work_c: Vec<f64>,
     /// Chebyshev coefficients of `s(2 + m)` (empty: evaluate `s` exactly).
     cheb: Vec<f64>,
 }
@@ -172,53 +166,74 @@ impl ForceTable {
     /// same operations as [`ForceTable::eval`] element by element, run over all elements
     /// one Clenshaw step at a time (`b1`, `b2`: scratch of the same length).
     /// `dist2` is overwritten with the distances `r`.
-    fn eval_lockstep(
-        &self,
-        dist2: &mut [f64],
-        force: &mut [f64],
-        [b1, b2, t2]: [&mut Vec<f64>; 3],
-    ) {
+    ///
+    /// Runs compiled for AVX2 when the CPU has it ([`crate::simd`]; the same values bit for
+    /// bit).
+    fn eval_lockstep(&self, dist2: &mut [f64], force: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::avx2_available() {
+            // SAFETY: `eval_lockstep_avx2`'s only precondition is AVX2 support, checked on
+            // the line above; its body is safe code.
+            #[allow(unsafe_code)]
+            unsafe {
+                self.eval_lockstep_avx2(dist2, force);
+            }
+            return;
+        }
+        self.eval_lockstep_portable(dist2, force);
+    }
+
+    /// [`ForceTable::eval_lockstep_portable`] compiled with AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn eval_lockstep_avx2(&self, dist2: &mut [f64], force: &mut [f64]) {
+        self.eval_lockstep_portable(dist2, force);
+    }
+
+    /// [`ForceTable::eval_lockstep`] for any CPU.
+    #[inline(always)]
+    fn eval_lockstep_portable(&self, dist2: &mut [f64], force: &mut [f64]) {
+        /// Pairs per register block: the recurrence of `W` pairs runs in registers (no
+        /// loads or stores between its steps), `W` independent chains side by side.
+        const W: usize = 16;
         let len = dist2.len();
-        let (force, b1, b2) = (&mut force[..len], &mut b1[..len], &mut b2[..len]);
-        // `force` holds t = (r mod 2) − 1 during the recurrence.
-        for (t, dd) in force.iter_mut().zip(dist2.iter_mut()) {
+        let force = &mut force[..len];
+        let c0 = self.c[0];
+        let mut d2_blocks = dist2.chunks_exact_mut(W);
+        let mut f_blocks = force.chunks_exact_mut(W);
+        for (dd, f) in (&mut d2_blocks).zip(&mut f_blocks) {
+            let mut r = [0.0; W];
+            let mut t = [0.0; W];
+            let mut t2 = [0.0; W];
+            for l in 0..W {
+                r[l] = dd[l].sqrt();
+                dd[l] = r[l];
+                t[l] = mod2(r[l]) - 1.0;
+                t2[l] = 2.0 * t[l];
+            }
+            // b0 = c_k + 2t·b1 − b2 from b1 = b2 = 0 (exactly `ForceTable::eval` per pair).
+            let (mut b1, mut b2) = ([0.0; W], [0.0; W]);
+            for &ck in self.c[1..].iter().rev() {
+                for l in 0..W {
+                    let b0 = ck + t2[l] * b1[l] - b2[l];
+                    b2[l] = b1[l];
+                    b1[l] = b0;
+                }
+            }
+            for l in 0..W {
+                f[l] = (c0 + t[l] * b1[l] - b2[l]) / (r[l] + f64::EPSILON);
+            }
+        }
+        // The last partial block pair by pair (the same operations; a zero-padded block
+        // was measured slower).
+        for (dd, f) in d2_blocks
+            .into_remainder()
+            .iter_mut()
+            .zip(f_blocks.into_remainder())
+        {
             let r = dd.sqrt();
             *dd = r;
-            *t = mod2(r) - 1.0;
-        }
-        let t2 = &mut t2[..len];
-        for (t2, &t) in t2.iter_mut().zip(force.iter()) {
-            *t2 = 2.0 * t;
-        }
-        // b0 = c_k + 2t·b1 − b2 from b1 = b2 = 0. The first two steps are written out
-        // (the same operations with the zeros as constants: no arrays to clear);
-        // afterwards b0 is written over b2 and the roles of b1 and b2 swap.
-        let mut ks = self.c[1..].iter().rev();
-        let (Some(&k1), Some(&k2)) = (ks.next(), ks.next()) else {
-            unreachable!("CHEB_DEGREE >= 2")
-        };
-        for (b, &t2) in b1.iter_mut().zip(t2.iter()) {
-            *b = k1 + t2 * 0.0 - 0.0;
-        }
-        for ((o, &b), &t2) in b2.iter_mut().zip(b1.iter()).zip(t2.iter()) {
-            *o = k2 + t2 * b - 0.0;
-        }
-        let (mut cur, mut old) = (b2, b1);
-        for &ck in ks {
-            for ((o, &b), &t2) in old.iter_mut().zip(cur.iter()).zip(t2.iter()) {
-                *o = ck + t2 * b - *o;
-            }
-            std::mem::swap(&mut cur, &mut old);
-        }
-        let c0 = self.c[0];
-        for (((f, &b1), &b2), &r) in force
-            .iter_mut()
-            .zip(cur.iter())
-            .zip(old.iter())
-            .zip(&*dist2)
-        {
-            let t = *f;
-            *f = (c0 + t * b1 - b2) / (r + f64::EPSILON);
+            *f = self.eval(mod2(r)) / (r + f64::EPSILON);
         }
     }
 
@@ -234,6 +249,81 @@ impl ForceTable {
             b1 = b0;
         }
         self.c[0] + t * b1 - b2
+    }
+}
+
+/// The social terms of `G` coordinates (transposed positions `xt` and sums `social`, `G`
+/// rows of `n`): for every pair `i < j` (by `i`, then `j`) with force `f`,
+/// `term = coef·f·(x_j − x_i)` is subtracted from `social_j` and added to agent `i`'s running
+/// sum, which joins `social_i` after its row — per coordinate exactly the order of the pair
+/// loop in [`Goa`]'s step, the `G` coordinates interleaved.
+#[inline(always)]
+fn social_terms<const G: usize>(
+    n: usize,
+    coef: [f64; G],
+    xt: &[f64],
+    social: &mut [f64],
+    force: &[f64],
+) {
+    let cols: [&[f64]; G] = std::array::from_fn(|q| &xt[q * n..(q + 1) * n]);
+    let socs: [&mut [f64]; G] = {
+        let mut rows = social.chunks_exact_mut(n);
+        std::array::from_fn(|_| rows.next().expect("G rows of n"))
+    };
+    // Rows i and i + 1 together where both exist: for each j the update of `social_j` by
+    // row i comes before that by row i + 1, as row by row, and the two rows' running sums
+    // are independent chains.
+    let rows = n.saturating_sub(1);
+    let mut off = 0;
+    let mut i = 0;
+    while i < rows {
+        let m = n - i - 1;
+        let xi: [f64; G] = std::array::from_fn(|q| cols[q][i]);
+        let mut acc = [0.0; G];
+        if i + 1 < rows {
+            let (fa, fb) = (&force[off..off + m], &force[off + m..off + 2 * m - 1]);
+            let xi1: [f64; G] = std::array::from_fn(|q| cols[q][i + 1]);
+            let mut acc1 = [0.0; G];
+            for q in 0..G {
+                let term = coef[q] * fa[0] * (cols[q][i + 1] - xi[q]);
+                socs[q][i + 1] -= term;
+                acc[q] += term;
+            }
+            let tails: [&[f64]; G] = std::array::from_fn(|q| &cols[q][i + 2..n]);
+            for (jj, (&f, &f1)) in fa[1..].iter().zip(fb).enumerate() {
+                for q in 0..G {
+                    let xj = tails[q][jj];
+                    let term = coef[q] * f * (xj - xi[q]);
+                    let term1 = coef[q] * f1 * (xj - xi1[q]);
+                    let sj = &mut socs[q][i + 2 + jj];
+                    *sj -= term;
+                    *sj -= term1;
+                    acc[q] += term;
+                    acc1[q] += term1;
+                }
+            }
+            for q in 0..G {
+                socs[q][i] += acc[q];
+                socs[q][i + 1] += acc1[q];
+            }
+            off += 2 * m - 1;
+            i += 2;
+        } else {
+            let f_row = &force[off..off + m];
+            let tails: [&[f64]; G] = std::array::from_fn(|q| &cols[q][i + 1..i + 1 + m]);
+            for (jj, &f) in f_row.iter().enumerate() {
+                for q in 0..G {
+                    let term = coef[q] * f * (tails[q][jj] - xi[q]);
+                    socs[q][i + 1 + jj] -= term;
+                    acc[q] += term;
+                }
+            }
+            for q in 0..G {
+                socs[q][i] += acc[q];
+            }
+            off += m;
+            i += 1;
+        }
     }
 }
 
@@ -291,9 +381,6 @@ impl Solver for Goa {
             xt: vec![0.0; n * d],
             dist: Vec::new(),
             force: Vec::new(),
-            work_a: Vec::new(),
-            work_b: Vec::new(),
-            work_c: Vec::new(),
             cheb: ForceTable::new(self).map_or(Vec::new(), |t| t.c.to_vec()),
             pop,
         }
@@ -324,13 +411,7 @@ impl Solver for Goa {
         // recurrence of many pairs in lockstep instead of one long dependency chain per
         // pair), then the terms are accumulated in the same order as pair by pair.
         let pairs = n * n.saturating_sub(1) / 2;
-        for v in [
-            &mut s.dist,
-            &mut s.force,
-            &mut s.work_a,
-            &mut s.work_b,
-            &mut s.work_c,
-        ] {
+        for v in [&mut s.dist, &mut s.force] {
             v.resize(pairs, 0.0);
         }
         let mut k0 = 0;
@@ -355,9 +436,7 @@ impl Solver for Goa {
             }
             let force = &mut s.force[..pairs];
             match &table {
-                Some(t) => {
-                    t.eval_lockstep(dist, force, [&mut s.work_a, &mut s.work_b, &mut s.work_c])
-                }
+                Some(t) => t.eval_lockstep(dist, force),
                 None => {
                     for (f, dd) in force.iter_mut().zip(dist.iter()) {
                         let r = dd.sqrt();
@@ -366,25 +445,20 @@ impl Solver for Goa {
                 }
             }
             let force = &s.force[..pairs];
-            for k in k0..k1 {
-                let coef = c * 0.5 * (hi[k] - lo[k]);
-                let col = &s.xt[k * n..(k + 1) * n];
-                let soc = &mut s.social[k * n..(k + 1) * n];
-                let mut off = 0;
-                for i in 0..n.saturating_sub(1) {
-                    let m = n - i - 1;
-                    let (head, tail) = col.split_at(i + 1);
-                    let xi = head[i];
-                    let (sh, st) = soc.split_at_mut(i + 1);
-                    let mut acc = 0.0;
-                    for ((sj, &xj), &f) in st.iter_mut().zip(tail).zip(&force[off..off + m]) {
-                        let term = coef * f * (xj - xi);
-                        *sj -= term;
-                        acc += term;
-                    }
-                    sh[i] += acc;
-                    off += m;
+            // Up to four coordinates side by side: each coordinate's sums keep their order
+            // (the same values), and the four running sums are independent chains.
+            let mut k = k0;
+            while k < k1 {
+                let g = (k1 - k).min(4);
+                let coef = |k: usize| c * 0.5 * (hi[k] - lo[k]);
+                let (xt, soc) = (&s.xt[k * n..(k + g) * n], &mut s.social[k * n..(k + g) * n]);
+                match g {
+                    4 => social_terms::<4>(n, std::array::from_fn(|q| coef(k + q)), xt, soc, force),
+                    3 => social_terms::<3>(n, std::array::from_fn(|q| coef(k + q)), xt, soc, force),
+                    2 => social_terms::<2>(n, std::array::from_fn(|q| coef(k + q)), xt, soc, force),
+                    _ => social_terms::<1>(n, [coef(k)], xt, soc, force),
                 }
+                k += g;
             }
             k0 = k1;
         }
@@ -469,15 +543,80 @@ mod tests {
                 t.eval(mod2(r)) / (r + f64::EPSILON)
             })
             .collect();
+        // Both builds (AVX2 when this CPU has it, the portable one), from the same input.
+        let mut d2_portable = d2.clone();
         let mut got = vec![0.0; d2.len()];
-        let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
-        for w in [&mut a, &mut b, &mut c] {
-            w.resize(d2.len(), 0.0);
-        }
-        t.eval_lockstep(&mut d2, &mut got, [&mut a, &mut b, &mut c]);
-        for (g, w) in got.iter().zip(&want) {
+        let mut got_portable = vec![0.0; d2.len()];
+        t.eval_lockstep(&mut d2, &mut got);
+        t.eval_lockstep_portable(&mut d2_portable, &mut got_portable);
+        for ((g, p), w) in got.iter().zip(&got_portable).zip(&want) {
             assert_eq!(g.to_bits(), w.to_bits());
+            assert_eq!(p.to_bits(), w.to_bits());
         }
+        assert_eq!(d2, d2_portable);
+    }
+
+    #[test]
+    fn interleaved_social_terms_equal_one_coordinate_at_a_time() {
+        // `social_terms::<G>` (rows in pairs, G coordinates side by side) gives bit for bit
+        // what the plain pair loop gives, for an odd and an even number of rows.
+        for n in [7, 8] {
+            social_terms_case(n);
+        }
+    }
+
+    fn social_terms_case(n: usize) {
+        let mut r = crate::rng::Rng::seed_from_u64(12);
+        let xt: Vec<f64> = (0..4 * n).map(|_| r.range(-3.0, 3.0)).collect();
+        let force: Vec<f64> = (0..n * (n - 1) / 2).map(|_| r.range(-1.0, 1.0)).collect();
+        let coef = [0.3, -1.7, 2.2, 0.9];
+        // The reference: one coordinate at a time, pair by pair (i < j, by i then j).
+        let mut reference = vec![0.0; 4 * n];
+        for q in 0..4 {
+            let (col, soc) = (&xt[q * n..(q + 1) * n], &mut reference[q * n..(q + 1) * n]);
+            let mut off = 0;
+            for i in 0..n - 1 {
+                let mut acc = 0.0;
+                for j in i + 1..n {
+                    let term = coef[q] * force[off + j - i - 1] * (col[j] - col[i]);
+                    soc[j] -= term;
+                    acc += term;
+                }
+                soc[i] += acc;
+                off += n - i - 1;
+            }
+        }
+        let mut one = vec![0.0; 4 * n];
+        for q in 0..4 {
+            social_terms::<1>(
+                n,
+                [coef[q]],
+                &xt[q * n..(q + 1) * n],
+                &mut one[q * n..(q + 1) * n],
+                &force,
+            );
+        }
+        assert_eq!(one, reference);
+        let mut four = vec![0.0; 4 * n];
+        social_terms::<4>(n, coef, &xt, &mut four, &force);
+        let mut two = vec![0.0; 4 * n];
+        social_terms::<2>(
+            n,
+            [coef[0], coef[1]],
+            &xt[..2 * n],
+            &mut two[..2 * n],
+            &force,
+        );
+        social_terms::<2>(
+            n,
+            [coef[2], coef[3]],
+            &xt[2 * n..],
+            &mut two[2 * n..],
+            &force,
+        );
+        assert_eq!(one, four);
+        assert_eq!(one, two);
+        assert!(one.iter().any(|v| *v != 0.0));
     }
 
     #[test]

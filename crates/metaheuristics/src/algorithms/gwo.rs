@@ -125,7 +125,49 @@ impl Leaders {
 /// The `6 N D` uniforms are drawn in one [`Rng::fill_uniform`] call into `rand` (wolf `i`
 /// uses the block `rand[6Di .. 6D(i+1)]`: `r_A` then `r_C` for α, β, δ in turn), so the
 /// update loop itself is branch-free and vectorisable.
+///
+/// Runs compiled for AVX2 when the CPU has it ([`crate::simd`]; the same values bit for
+/// bit).
 pub(crate) fn gwo_move(
+    pop: &Population,
+    leaders: &Leaders,
+    a: f64,
+    rng: &mut Rng,
+    rand: &mut Vec<f64>,
+    out: &mut [f64],
+    clip: Option<&Bounds>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::simd::avx2_available() {
+        // SAFETY: `gwo_move_avx2`'s only precondition is AVX2 support, checked on the line
+        // above; its body is safe code.
+        #[allow(unsafe_code)]
+        unsafe {
+            gwo_move_avx2(pop, leaders, a, rng, rand, out, clip);
+        }
+        return;
+    }
+    gwo_move_portable(pop, leaders, a, rng, rand, out, clip);
+}
+
+/// [`gwo_move_portable`] compiled with AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn gwo_move_avx2(
+    pop: &Population,
+    leaders: &Leaders,
+    a: f64,
+    rng: &mut Rng,
+    rand: &mut Vec<f64>,
+    out: &mut [f64],
+    clip: Option<&Bounds>,
+) {
+    gwo_move_portable(pop, leaders, a, rng, rand, out, clip);
+}
+
+/// [`gwo_move`] for any CPU.
+#[inline(always)]
+fn gwo_move_portable(
     pop: &Population,
     leaders: &Leaders,
     a: f64,

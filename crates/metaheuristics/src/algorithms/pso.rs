@@ -174,7 +174,7 @@ impl Solver for Pso {
             w: self.w_max,
             cand: vec![0.0; n * d],
             cand_f: vec![0.0; n],
-            rand: vec![0.0; 2 * n * d],
+            rand: vec![0.0; 2 * n * d + d],
             pop,
         }
     }
@@ -185,48 +185,60 @@ impl Solver for Pso {
         let bounds = ctx.eval.bounds();
         let (lo, hi) = (bounds.lower(), bounds.upper());
         let rng = &mut *ctx.rng;
-        // r1 for the whole population, then r2 (2ND uniforms in one call).
-        s.rand.resize(2 * n * d, 0.0);
-        rng.fill_uniform(&mut s.rand);
-        let (r1, r2) = s.rand.split_at(n * d);
+        // r1 for the whole population, then r2 (2ND uniforms in one call), then the D
+        // velocity limits v_max,k = frac·(u_k − l_k) of this step.
+        let m = 2 * n * d;
+        s.rand.resize(m + d, 0.0);
+        let (rand, vmax) = s.rand.split_at_mut(m);
+        rng.fill_uniform(rand);
+        for ((vm, &l), &u) in vmax.iter_mut().zip(lo).zip(hi) {
+            *vm = self.v_max_frac * (u - l);
+        }
+        let (r1, r2) = rand.split_at(n * d);
+        let vmax = &*vmax;
         let (w, c1, c2) = (s.w, self.c1, self.c2);
-        let mut out_of_box = false;
-        for i in 0..n {
-            let row = i * d..(i + 1) * d;
-            let (x, p, v, y) = (
-                &s.pop.x[row.clone()],
-                &s.pbest.x[row.clone()],
-                &mut s.v[row.clone()],
-                &mut s.cand[row.clone()],
-            );
-            let (r1, r2) = (&r1[row.clone()], &r2[row]);
-            let g = &s.best.x[..d];
+        let g = &s.best.x[..d];
+        let mut outside = 0usize;
+        for (((((x, p), v), y), r1), r2) in s
+            .pop
+            .x
+            .chunks_exact(d)
+            .zip(s.pbest.x.chunks_exact(d))
+            .zip(s.v.chunks_exact_mut(d))
+            .zip(s.cand.chunks_exact_mut(d))
+            .zip(r1.chunks_exact(d))
+            .zip(r2.chunks_exact(d))
+        {
+            // Branch-free, so it runs in vector pairs: the compare-selects clamp exactly as
+            // `f64::clamp` (NaN stays NaN), and the out-of-box test counts without `&&`.
             for k in 0..d {
-                let vmax = self.v_max_frac * (hi[k] - lo[k]);
-                let vk = (w * v[k] + c1 * r1[k] * (p[k] - x[k]) + c2 * r2[k] * (g[k] - x[k]))
-                    .clamp(-vmax, vmax);
+                let vm = vmax[k];
+                let raw = w * v[k] + c1 * r1[k] * (p[k] - x[k]) + c2 * r2[k] * (g[k] - x[k]);
+                let vk = if raw < -vm { -vm } else { raw };
+                let vk = if vk > vm { vm } else { vk };
                 let yk = x[k] + vk;
-                out_of_box |= !(yk >= lo[k] && yk <= hi[k]);
+                outside += usize::from(!((yk >= lo[k]) & (yk <= hi[k])));
                 v[k] = vk;
                 y[k] = yk;
             }
         }
-        if out_of_box {
+        if outside > 0 {
             // The rare components that left the box, in index order.
-            for j in 0..n * d {
-                let k = j % d;
-                let yk = s.cand[j];
-                if !(yk >= lo[k] && yk <= hi[k]) {
-                    match self.boundary {
-                        PsoBoundary::Absorb => {
-                            s.cand[j] = if yk.is_nan() {
-                                0.5 * (lo[k] + hi[k])
-                            } else {
-                                yk.clamp(lo[k], hi[k])
-                            };
-                            s.v[j] = 0.0;
+            for (y, v) in s.cand.chunks_exact_mut(d).zip(s.v.chunks_exact_mut(d)) {
+                for k in 0..d {
+                    let yk = y[k];
+                    if !(yk >= lo[k] && yk <= hi[k]) {
+                        match self.boundary {
+                            PsoBoundary::Absorb => {
+                                y[k] = if yk.is_nan() {
+                                    0.5 * (lo[k] + hi[k])
+                                } else {
+                                    yk.clamp(lo[k], hi[k])
+                                };
+                                v[k] = 0.0;
+                            }
+                            PsoBoundary::Random => y[k] = rng.range(lo[k], hi[k]),
                         }
-                        PsoBoundary::Random => s.cand[j] = rng.range(lo[k], hi[k]),
                     }
                 }
             }
