@@ -8,12 +8,8 @@
 //!
 //! `cargo run --release -p experiments --example loop_profile -- paper ans 500`
 
-use auv_core::NoDisturbance;
-use auv_dynamics::Remus;
-use disturbances::{DisturbanceConfig, Preset};
-use experiments::{
-    ClosedLoopSettings, DEFAULT_TAU_MAX, ForceRecord, Replay, Trajectory, run_closed_loop,
-};
+use disturbances::Preset;
+use experiments::{Case, ForceRecord, Replay};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -23,73 +19,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .iter()
         .find(|a| experiments::controllers::CONTROLLER_NAMES.contains(&a.as_str()))
         .map_or("ctc", String::as_str);
-    let nominal = Remus::prestero();
-    let traj = Trajectory::by_name("paper")?;
-    let settings = ClosedLoopSettings::for_trajectory(&traj);
-    let run = DisturbanceConfig::from_preset(Preset::Paper, 7)
-        .resolve()?
-        .realise(nominal.params(), settings.duration + 1.0)?;
-    let plant = Remus::new(run.plant.clone())?;
-    let mut c =
-        experiments::controllers::build(name, None, &nominal, settings.step, DEFAULT_TAU_MAX)?;
+    let case = Case::standard("paper", disturbed.then_some(Preset::Paper), 7)?;
+    let mut c = case.controller(name, None)?;
     if args.iter().any(|a| a == "replay") {
         let mut rec = ForceRecord::default();
-        let r0 = if disturbed {
-            run_closed_loop(
-                &plant,
-                &run.disturbance,
-                c.as_mut(),
-                &traj,
-                &settings,
-                &mut rec,
-            )?
-        } else {
-            run_closed_loop(
-                &nominal,
-                &NoDisturbance,
-                c.as_mut(),
-                &traj,
-                &settings,
-                &mut rec,
-            )?
-        };
+        let r0 = case.run(c.as_mut(), &mut rec)?;
         println!("{name}: cost {:.12} (recorded)", r0.cost());
-        c = Box::new(Replay::new(rec, settings.step)?);
+        c = Box::new(Replay::new(rec, case.settings.step)?);
     }
     let mut best = f64::INFINITY;
     let mut sum = 0.0;
     for _ in 0..runs {
         c.reset();
         let t0 = std::time::Instant::now();
-        let r = if disturbed {
-            run_closed_loop(
-                &plant,
-                &run.disturbance,
-                c.as_mut(),
-                &traj,
-                &settings,
-                &mut (),
-            )?
-        } else {
-            run_closed_loop(
-                &nominal,
-                &NoDisturbance,
-                c.as_mut(),
-                &traj,
-                &settings,
-                &mut (),
-            )?
-        };
+        let r = case.run(c.as_mut(), &mut ())?;
         best = best.min(t0.elapsed().as_secs_f64());
         sum += r.cost();
     }
     println!(
         "{name} {}: best {:.3} ms per run of {runs} (checksum {sum:.12})",
-        if disturbed {
-            "paper preset"
-        } else {
-            "undisturbed"
-        },
+        if disturbed { "paper preset" } else { "undisturbed" },
         best * 1e3
     );
     Ok(())
