@@ -38,7 +38,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     println!(
         "{name} {}: best {:.3} ms per run of {runs} (checksum {sum:.12})",
-        if disturbed { "paper preset" } else { "undisturbed" },
+        if disturbed {
+            "paper preset"
+        } else {
+            "undisturbed"
+        },
         best * 1e3
     );
     Ok(())
