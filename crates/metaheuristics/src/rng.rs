@@ -111,9 +111,8 @@ impl Rng {
     }
 
     /// Generates the next 32 words into the buffer: four steps of lane 0, then of lane 1,
-    /// … (each lane's state stays in registers for its four steps).
-    /// Generates the next 32 words into the buffer (AVX2 build when available:
-    /// [`crate::simd`]; the same words bit for bit).
+    /// … (each lane's state stays in registers for its four steps); the AVX2 build when
+    /// the CPU has it ([`crate::simd`]; the same words bit for bit).
     #[inline(never)]
     fn refill(&mut self) {
         #[cfg(target_arch = "x86_64")]
@@ -141,14 +140,6 @@ impl Rng {
         let buf = &mut self.buf;
         Self::generate(&mut self.s, |i, w| buf[i] = w);
         self.pos = 0;
-    }
-
-    /// Whether this CPU runs the AVX2 build of the generator ([`crate::simd`]). The words
-    /// are integer arithmetic and the conversion is exact, so both builds give the same
-    /// values bit for bit (tested); only the speed differs.
-    #[inline]
-    pub fn uses_avx2() -> bool {
-        crate::simd::avx2_available()
     }
 
     /// Four steps of each of the eight lanes; `emit(i, word)` for `i = 0..32`.
@@ -207,9 +198,9 @@ impl Rng {
     /// Fills `out` with uniforms on `[0, 1)` (the values `out.len()` calls of
     /// [`Rng::uniform`] would give).
     ///
-    /// On x86-64 CPUs with AVX2 (detected at run time, [`Rng::uses_avx2`]) the same code
-    /// runs compiled for AVX2: four 64-bit lanes per vector operation instead of two, the
-    /// same words and values bit for bit.
+    /// On x86-64 CPUs with AVX2 (detected at run time, [`crate::simd::avx2_available`]) the
+    /// same code runs compiled for AVX2: four 64-bit lanes per vector operation instead of
+    /// two, the same words and values bit for bit.
     #[inline]
     pub fn fill_uniform(&mut self, out: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
@@ -378,8 +369,6 @@ mod tests {
                 assert_eq!(a, b);
             }
         }
-        // And the dispatch is what `uses_avx2` says (true on the machines we measure on).
-        let _ = Rng::uses_avx2();
     }
 
     /// `uniform_below(UnitThreshold::new(p))` is `uniform() < p` for every draw.
@@ -400,6 +389,7 @@ mod tests {
         ];
         let mut a = Rng::seed_from_u64(3);
         let mut b = a.clone();
+        // Two p in three are the next draw itself (u < u must be false).
         for i in 0..200_000 {
             let p = if i % 3 == 0 {
                 ps[i % ps.len()]
@@ -412,9 +402,7 @@ mod tests {
                 "p = {p}"
             );
         }
-        // (Two p in three above are the next draw itself: u < u must be false.)
-        let u = 0.25;
-        assert_eq!(UnitThreshold::new(u).0, 1 << 50);
+        assert_eq!(UnitThreshold::new(0.25).0, 1 << 50);
     }
 
     #[test]

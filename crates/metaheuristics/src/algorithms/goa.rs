@@ -163,9 +163,9 @@ impl ForceTable {
     }
 
     /// `force[p] = s(2 + (r mod 2)) / (r + ε)` with `r = √dist2[p]`, for every `p`: the
-    /// same operations as [`ForceTable::eval`] element by element, run over all elements
-    /// one Clenshaw step at a time (`b1`, `b2`: scratch of the same length).
-    /// `dist2` is overwritten with the distances `r`.
+    /// same operations as [`ForceTable::eval`] element by element, run in register blocks
+    /// of 16 pairs (16 independent Clenshaw chains side by side). `dist2` is overwritten
+    /// with the distances `r`.
     ///
     /// Runs compiled for AVX2 when the CPU has it ([`crate::simd`]; the same values bit for
     /// bit).
