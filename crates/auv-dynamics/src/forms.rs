@@ -18,7 +18,7 @@ use crate::kinematics::{
 };
 use auv_core::ControlInput;
 use auv_core::{
-    Environment, Eta, Nu, StateVector, Tau, Vec3, Vec12, VehicleDynamics, VehicleSnapshot,
+    Environment, Eta, Mat3, Nu, StateVector, Tau, Vec3, Vec12, VehicleDynamics, VehicleSnapshot,
 };
 use nalgebra::{SVector, Vector4};
 
@@ -146,17 +146,7 @@ impl VehicleDynamics for QuaternionForm<'_> {
 
     #[inline(always)]
     fn derivative_in(&self, _t: f64, x: &Vec13, u: &ControlInput, env: &Environment) -> Vec13 {
-        let nu: Nu = x.fixed_rows::<6>(0).into_owned();
-        let q: Vector4<f64> = x.fixed_rows::<4>(9).into_owned();
-        let rot = rotation_from_quaternion(&q);
-        let nu_dot = self.0.body_acceleration(&nu, &rot, u, env);
-        let pos_dot = rot * Vec3::new(nu[0], nu[1], nu[2]);
-        let q_dot = quaternion_rate(&q, &Vec3::new(nu[3], nu[4], nu[5]));
-        let mut dx = Vec13::zeros();
-        dx.fixed_rows_mut::<6>(0).copy_from(&nu_dot);
-        dx.fixed_rows_mut::<3>(6).copy_from(&pos_dot);
-        dx.fixed_rows_mut::<4>(9).copy_from(&q_dot);
-        dx
+        quaternion_derivative(x, |nu, rot| self.0.body_acceleration(nu, rot, u, env))
     }
 
     fn snapshot(&self, x: &Vec13) -> VehicleSnapshot {
@@ -183,17 +173,9 @@ impl QuaternionForm<'_> {
     /// see [`Remus::body_acceleration_forced`]) under the rest of `env`.
     #[inline(always)]
     pub fn derivative_forced(&self, x: &Vec13, forcing: &Tau, env: &Environment) -> Vec13 {
-        let nu: Nu = x.fixed_rows::<6>(0).into_owned();
-        let q: Vector4<f64> = x.fixed_rows::<4>(9).into_owned();
-        let rot = rotation_from_quaternion(&q);
-        let nu_dot = self.0.body_acceleration_forced(&nu, &rot, forcing, env);
-        let pos_dot = rot * Vec3::new(nu[0], nu[1], nu[2]);
-        let q_dot = quaternion_rate(&q, &Vec3::new(nu[3], nu[4], nu[5]));
-        let mut dx = Vec13::zeros();
-        dx.fixed_rows_mut::<6>(0).copy_from(&nu_dot);
-        dx.fixed_rows_mut::<3>(6).copy_from(&pos_dot);
-        dx.fixed_rows_mut::<4>(9).copy_from(&q_dot);
-        dx
+        quaternion_derivative(x, |nu, rot| {
+            self.0.body_acceleration_forced(nu, rot, forcing, env)
+        })
     }
 
     /// One classical RK4 step of size `h` with the input and the environment held over the
@@ -223,6 +205,23 @@ impl QuaternionForm<'_> {
         self.project_state(&mut next);
         next
     }
+}
+
+/// ẋ of the quaternion form (ν̇, ṗ = Rν, q̇ = ½ q ⊗ ω) with ν̇ = `acceleration(ν, R)`: the
+/// kinematics both derivatives share.
+#[inline(always)]
+fn quaternion_derivative(x: &Vec13, acceleration: impl FnOnce(&Nu, &Mat3) -> Nu) -> Vec13 {
+    let nu: Nu = x.fixed_rows::<6>(0).into_owned();
+    let q: Vector4<f64> = x.fixed_rows::<4>(9).into_owned();
+    let rot = rotation_from_quaternion(&q);
+    let nu_dot = acceleration(&nu, &rot);
+    let pos_dot = rot * Vec3::new(nu[0], nu[1], nu[2]);
+    let q_dot = quaternion_rate(&q, &Vec3::new(nu[3], nu[4], nu[5]));
+    let mut dx = Vec13::zeros();
+    dx.fixed_rows_mut::<6>(0).copy_from(&nu_dot);
+    dx.fixed_rows_mut::<3>(6).copy_from(&pos_dot);
+    dx.fixed_rows_mut::<4>(9).copy_from(&q_dot);
+    dx
 }
 
 /// The four stages and the combination of `auv_core::Rk4::step` (same operation order).

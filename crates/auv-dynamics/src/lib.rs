@@ -35,5 +35,5 @@ pub mod sim;
 pub use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 pub use error::DynamicsError;
 pub use forms::{EulerForm, QuaternionForm, VehicleState};
-pub use model::Remus;
+pub use model::{BodyCurrent, Remus, body_current};
 pub use params::{PRESTERO_REMUS_TOML, RemusParams};

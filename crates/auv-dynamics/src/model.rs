@@ -478,19 +478,11 @@ impl Remus {
     ) -> Nu {
         let p = &self.params;
         let gb = Vec3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
-        let w = Vec3::new(nu[3], nu[4], nu[5]);
-        let rt = rot.transpose();
-        let nuc = rt * env.current;
-        let wxc = w.cross(&nuc);
-        let nuc_dot = rt * env.current_rate - wxc;
-        let nu_r = Nu::new(
-            nu[0] - nuc.x,
-            nu[1] - nuc.y,
-            nu[2] - nuc.z,
-            nu[3],
-            nu[4],
-            nu[5],
-        );
+        let BodyCurrent {
+            nu_r,
+            nuc_dot,
+            w_cross_nuc: wxc,
+        } = body_current(nu, rot, env);
         let m = p.mass;
         // −C_RB(ν)ν + C_RB(ν_r)ν_r: force −m ω×ν_c, moment −m r_g×(ω×ν_c), r_g = (0, 0, z_g).
         let zg = p.zg;
@@ -520,17 +512,7 @@ impl Remus {
         env: &Environment,
     ) -> Nu {
         let gb = Vec3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
-        let w = Vec3::new(nu[3], nu[4], nu[5]);
-        let nuc = rot.transpose() * env.current;
-        let nuc_dot = rot.transpose() * env.current_rate - w.cross(&nuc);
-        let nu_r = Nu::new(
-            nu[0] - nuc.x,
-            nu[1] - nuc.y,
-            nu[2] - nuc.z,
-            nu[3],
-            nu[4],
-            nu[5],
-        );
+        let BodyCurrent { nu_r, nuc_dot, .. } = body_current(nu, rot, env);
         let nuc_dot6 = Nu::new(nuc_dot.x, nuc_dot.y, nuc_dot.z, 0.0, 0.0, 0.0);
         let rhs = self.restoring(&gb)
             + self.rigid_body_coriolis(nu)
@@ -546,6 +528,41 @@ impl Remus {
     #[inline]
     pub fn free_forces(&self, nu: &Nu, gb: &Vec3) -> Tau {
         self.restoring(gb) + self.rigid_body_coriolis(nu) + self.hydrodynamic(nu)
+    }
+}
+
+/// The ocean current of `env` seen from the body (Fossen 2011, §10.3): the relative
+/// velocity ν_r = ν − [ν_c; 0] with ν_c = Rᵀ v_c, the body-frame current rate
+/// ν̇_c = Rᵀ v̇_c − ω × ν_c, and ω × ν_c itself.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyCurrent {
+    /// ν_r = ν − [ν_c; 0].
+    pub nu_r: Nu,
+    /// ν̇_c = Rᵀ v̇_c − ω × ν_c.
+    pub nuc_dot: Vec3,
+    /// ω × ν_c.
+    pub w_cross_nuc: Vec3,
+}
+
+/// [`BodyCurrent`] for body velocity `nu`, attitude `rot` (body → NED) and the current and
+/// current rate of `env`.
+#[inline(always)]
+pub fn body_current(nu: &Nu, rot: &Mat3, env: &Environment) -> BodyCurrent {
+    let w = Vec3::new(nu[3], nu[4], nu[5]);
+    let rt = rot.transpose();
+    let nuc = rt * env.current;
+    let w_cross_nuc = w.cross(&nuc);
+    BodyCurrent {
+        nu_r: Nu::new(
+            nu[0] - nuc.x,
+            nu[1] - nuc.y,
+            nu[2] - nuc.z,
+            nu[3],
+            nu[4],
+            nu[5],
+        ),
+        nuc_dot: rt * env.current_rate - w_cross_nuc,
+        w_cross_nuc,
     }
 }
 

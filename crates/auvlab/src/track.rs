@@ -50,12 +50,20 @@ pub struct TrackArgs {
     /// Controller parameters (TOML table; ctc: `omega = 5.0`). Default: the controller's.
     #[arg(long, value_name = "FILE.toml")]
     pub params: Option<PathBuf>,
-    /// Vehicle file (TOML, Prestero's names). Default: the embedded Prestero REMUS 100.
-    #[arg(long, value_name = "FILE.toml")]
-    pub vehicle: Option<PathBuf>,
     /// Output directory for trajectory.csv and summary.json.
     #[arg(long, value_name = "DIR", default_value = ".")]
     pub out: PathBuf,
+    /// Vehicle, step, duration, force limits and sampling of the loop.
+    #[command(flatten)]
+    pub case: LoopArgs,
+}
+
+/// The loop's vehicle and settings, shared by `track` and `tune`.
+#[derive(Debug, clap::Args)]
+pub struct LoopArgs {
+    /// Vehicle file (TOML, Prestero's names). Default: the embedded Prestero REMUS 100.
+    #[arg(long, value_name = "FILE.toml")]
+    pub vehicle: Option<PathBuf>,
     /// Control and integration step (s).
     #[arg(long, value_name = "S", default_value_t = DEFAULT_STEP)]
     pub step: f64,
@@ -105,29 +113,23 @@ pub(crate) fn read_table(path: &Path) -> anyhow::Result<toml::Table> {
     toml::from_str(&text).map_err(|e| InputError::from_display(format!("{}: {e}", path.display())))
 }
 
-/// The case description shared by `track` and `tune`.
-pub(crate) struct CaseArgs<'a> {
-    pub trajectory: &'a str,
-    pub disturbances: Option<Preset>,
-    pub seed: u64,
-    pub vehicle: Option<&'a Path>,
-    pub step: f64,
-    pub duration: Option<f64>,
-    pub tau_max: Option<&'a [f64]>,
-    pub sampling: SamplingArg,
-}
-
-/// Prepares the closed-loop case (vehicle, reference, settings, disturbance realisation);
-/// every problem is an input error naming the flag or field.
-pub(crate) fn build_case(a: &CaseArgs<'_>) -> anyhow::Result<Case> {
-    let trajectory = Trajectory::by_name(a.trajectory).map_err(InputError::from_display)?;
-    let nominal = match a.vehicle {
+/// Prepares the closed-loop case (vehicle, reference, settings, disturbance realisation)
+/// of `trajectory` under `disturbances` realised with `seed`; every problem is an input
+/// error naming the flag or field.
+pub(crate) fn build_case(
+    trajectory: &str,
+    disturbances: Option<Preset>,
+    seed: u64,
+    a: &LoopArgs,
+) -> anyhow::Result<Case> {
+    let trajectory = Trajectory::by_name(trajectory).map_err(InputError::from_display)?;
+    let nominal = match &a.vehicle {
         None => Remus::prestero(),
         Some(p) => auv_dynamics::RemusParams::from_file(p)
             .and_then(Remus::new)
             .map_err(InputError::from_display)?,
     };
-    let tau_max = match a.tau_max {
+    let tau_max = match a.tau_max.as_deref() {
         None => DEFAULT_TAU_MAX,
         Some(v) if v.len() == 6 => Tau::from_iterator(v.iter().copied()),
         Some(v) => {
@@ -146,29 +148,13 @@ pub(crate) fn build_case(a: &CaseArgs<'_>) -> anyhow::Result<Case> {
         SamplingArg::Held => DisturbanceSampling::HeldPerStep,
         SamplingArg::Stage => DisturbanceSampling::PerStage,
     };
-    Case::new(
-        nominal,
-        trajectory,
-        settings,
-        tau_max,
-        a.disturbances,
-        a.seed,
-    )
-    .map_err(InputError::from_display)
+    Case::new(nominal, trajectory, settings, tau_max, disturbances, seed)
+        .map_err(InputError::from_display)
 }
 
 /// Runs `auvlab track`.
 pub fn run(args: TrackArgs) -> anyhow::Result<()> {
-    let case = build_case(&CaseArgs {
-        trajectory: &args.trajectory,
-        disturbances: args.disturbances,
-        seed: args.seed,
-        vehicle: args.vehicle.as_deref(),
-        step: args.step,
-        duration: args.duration,
-        tau_max: args.tau_max.as_deref(),
-        sampling: args.sampling,
-    })?;
+    let case = build_case(&args.trajectory, args.disturbances, args.seed, &args.case)?;
     let params = args.params.as_deref().map(read_table).transpose()?;
     let mut controller = case
         .controller(&args.controller, params.as_ref())
@@ -204,7 +190,7 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
                     })?,
             ),
             params_file: args.params.as_ref().map(|p| p.display().to_string()),
-            vehicle: args.vehicle.as_ref().map(|p| p.display().to_string()),
+            vehicle: args.case.vehicle.as_ref().map(|p| p.display().to_string()),
             sampling: settings.sampling,
             prefilter_tau,
             initial_eta: std::array::from_fn(|j| settings.initial.eta[j]),

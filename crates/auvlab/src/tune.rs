@@ -10,10 +10,9 @@
 
 use crate::InputError;
 use crate::simulate::write_atomically;
-use crate::track::{CaseArgs, SamplingArg, build_case};
+use crate::track::{LoopArgs, build_case};
 use anyhow::Context;
 use disturbances::Preset;
-use experiments::closed_loop::DEFAULT_STEP;
 use experiments::controllers::TUNABLE_CONTROLLERS;
 use experiments::{TuneSettings, tune};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -75,21 +74,9 @@ pub struct TuneArgs {
     /// Ignore (and overwrite) an existing checkpoint.
     #[arg(long)]
     pub fresh: bool,
-    /// Vehicle file (TOML, Prestero's names). Default: the embedded Prestero REMUS 100.
-    #[arg(long, value_name = "FILE.toml")]
-    pub vehicle: Option<PathBuf>,
-    /// Control and integration step (s).
-    #[arg(long, value_name = "S", default_value_t = DEFAULT_STEP)]
-    pub step: f64,
-    /// Duration (s). Default: the trajectory's.
-    #[arg(long, value_name = "T")]
-    pub duration: Option<f64>,
-    /// Per-axis force limits X,Y,Z,K,M,N (N, N m). Default: 300,8000,1000,10,200,200.
-    #[arg(long, value_name = "X,Y,Z,K,M,N", value_delimiter = ',')]
-    pub tau_max: Option<Vec<f64>>,
-    /// Disturbance sampling within a step.
-    #[arg(long, value_enum, default_value_t = SamplingArg::Held)]
-    pub sampling: SamplingArg,
+    /// Vehicle, step, duration, force limits and sampling of the loop.
+    #[command(flatten)]
+    pub case: LoopArgs,
     /// No progress bar.
     #[arg(long, short = 'q')]
     pub quiet: bool,
@@ -145,18 +132,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     };
     let cases = case_seeds
         .iter()
-        .map(|&seed| {
-            build_case(&CaseArgs {
-                trajectory: &args.trajectory,
-                disturbances: args.disturbances,
-                seed,
-                vehicle: args.vehicle.as_deref(),
-                step: args.step,
-                duration: args.duration,
-                tau_max: args.tau_max.as_deref(),
-                sampling: args.sampling,
-            })
-        })
+        .map(|&seed| build_case(&args.trajectory, args.disturbances, seed, &args.case))
         .collect::<anyhow::Result<Vec<_>>>()?;
     let case = &cases[0];
     let settings = TuneSettings {
@@ -178,7 +154,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         "seed": args.seed, "case_seeds": case_seeds, "trajectory": args.trajectory,
         "disturbances": case.preset_name(), "step": case.settings.step,
         "duration": case.settings.duration, "tau_max": tau,
-        "vehicle": args.vehicle.as_ref().map(|p| p.display().to_string()),
+        "vehicle": args.case.vehicle.as_ref().map(|p| p.display().to_string()),
         "sampling": case.settings.sampling, "warm_start": settings.warm_start,
     });
     let cp_path = checkpoint_path(&args.out);
@@ -323,7 +299,7 @@ fn render(
         "tau_max".into(),
         Value::Array(case.tau_max.iter().map(|&t| Value::Float(t)).collect()),
     );
-    if let Some(v) = &args.vehicle {
+    if let Some(v) = &args.case.vehicle {
         s.insert("vehicle".into(), Value::String(v.display().to_string()));
     }
     let mut t = toml::Table::new();

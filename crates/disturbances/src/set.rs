@@ -3,8 +3,8 @@
 use crate::current::Current;
 use crate::uncertainty::LumpedUncertainty;
 use crate::waves::Waves;
-use auv_core::{Disturbance, Environment, Nu, Tau, Vec3, VehicleSnapshot};
-use auv_dynamics::{Remus, RemusParams};
+use auv_core::{Disturbance, Environment, Nu, Tau, VehicleSnapshot};
+use auv_dynamics::{BodyCurrent, Remus, RemusParams, body_current};
 
 /// Current + waves + lumped uncertainty, each optional.
 ///
@@ -175,18 +175,7 @@ pub fn equivalent_current_force(
     env: &Environment,
 ) -> Tau {
     let nu = &vehicle.nu;
-    let rt = vehicle.rotation.transpose();
-    let nuc = rt * env.current;
-    let w = Vec3::new(nu[3], nu[4], nu[5]);
-    let nuc_dot = rt * env.current_rate - w.cross(&nuc);
-    let nu_r = Nu::new(
-        nu[0] - nuc.x,
-        nu[1] - nuc.y,
-        nu[2] - nuc.z,
-        nu[3],
-        nu[4],
-        nu[5],
-    );
+    let BodyCurrent { nu_r, nuc_dot, .. } = body_current(nu, &vehicle.rotation, env);
     let nuc_dot6 = Nu::new(nuc_dot.x, nuc_dot.y, nuc_dot.z, 0.0, 0.0, 0.0);
     model.hydrodynamic(&nu_r) + model.added_mass() * nuc_dot6 - model.hydrodynamic(nu)
 }

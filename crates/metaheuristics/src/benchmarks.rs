@@ -396,14 +396,7 @@ impl InstanceRng {
     }
 
     fn normal(&mut self) -> f64 {
-        loop {
-            let u = 2.0 * self.uniform() - 1.0;
-            let v = 2.0 * self.uniform() - 1.0;
-            let s = u * u + v * v;
-            if s > 0.0 && s < 1.0 {
-                return u * (-2.0 * s.ln() / s).sqrt();
-            }
-        }
+        crate::rng::polar_normal(|| self.uniform())
     }
 }
 

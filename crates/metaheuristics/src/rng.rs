@@ -67,6 +67,21 @@ pub fn u64_to_unit_open0(u: u64) -> f64 {
     2.0 - f64::from_bits((u >> 12) | 0x3FF0_0000_0000_0000)
 }
 
+/// A standard normal by Marsaglia's polar method from uniforms on `[0, 1)` drawn by
+/// `uniform` (two per attempt; accepted when 0 < s < 1): one definition for the optimisers'
+/// generator and the benchmark instances' own.
+#[inline]
+pub fn polar_normal(mut uniform: impl FnMut() -> f64) -> f64 {
+    loop {
+        let u = 2.0 * uniform() - 1.0;
+        let v = 2.0 * uniform() - 1.0;
+        let s = u * u + v * v;
+        if s > 0.0 && s < 1.0 {
+            return u * (-2.0 * s.ln() / s).sqrt();
+        }
+    }
+}
+
 /// A probability `p` as the integer threshold `⌈p·2⁵²⌉` on the 52 bits of a uniform, for
 /// [`Rng::uniform_below`] (`u < p` exactly; `p ≤ 0` never, `p ≥ 1` always, NaN never).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -302,14 +317,7 @@ impl Rng {
     /// Standard normal draw (Marsaglia polar method, explicit so it is portable).
     #[inline]
     pub fn normal(&mut self) -> f64 {
-        loop {
-            let u = 2.0 * self.uniform() - 1.0;
-            let v = 2.0 * self.uniform() - 1.0;
-            let s = u * u + v * v;
-            if s > 0.0 && s < 1.0 {
-                return u * (-2.0 * s.ln() / s).sqrt();
-            }
-        }
+        polar_normal(|| self.uniform())
     }
 
     /// Fisher–Yates shuffle of `perm` in place.

@@ -346,17 +346,7 @@ impl Solver for Gwo {
     }
 
     fn step(&self, s: &mut GwoState, ctx: &mut Context<'_, '_>) {
-        s.a = self.a_start * (1.0 - ctx.progress());
-        let bounds = ctx.eval.bounds();
-        gwo_move(
-            &s.pop,
-            &s.leaders,
-            s.a,
-            ctx.rng,
-            &mut s.rand,
-            &mut s.cand,
-            Some(bounds),
-        );
+        propose(s, self.a_start, ctx);
         ctx.eval.evaluate(&s.cand, &mut s.cand_f);
         offer_candidates(s, self.leaders);
         replace(s, self.greedy);
@@ -364,6 +354,21 @@ impl Solver for Gwo {
             s.leaders.set_from_top3(&s.pop, &mut s.order);
         }
     }
+}
+
+/// The GWO proposal shared by GWO and HGWO-SA: `a = a₀(1 − t/T)`, then every wolf's move
+/// toward the three leaders into `s.cand` (clipped to the box).
+fn propose(s: &mut GwoState, a_start: f64, ctx: &mut Context<'_, '_>) {
+    s.a = a_start * (1.0 - ctx.progress());
+    gwo_move(
+        &s.pop,
+        &s.leaders,
+        s.a,
+        ctx.rng,
+        &mut s.rand,
+        &mut s.cand,
+        Some(ctx.eval.bounds()),
+    );
 }
 
 fn replace(s: &mut GwoState, greedy: bool) {
@@ -490,17 +495,7 @@ impl Solver for HgwoSa {
     }
 
     fn step(&self, s: &mut GwoState, ctx: &mut Context<'_, '_>) {
-        s.a = self.a_start * (1.0 - ctx.progress());
-        let bounds = ctx.eval.bounds();
-        gwo_move(
-            &s.pop,
-            &s.leaders,
-            s.a,
-            ctx.rng,
-            &mut s.rand,
-            &mut s.cand,
-            Some(bounds),
-        );
+        propose(s, self.a_start, ctx);
         ctx.rng.fill_uniform(&mut s.accept_u);
         if ctx.iteration > 1 {
             s.temperature *= self.cooling;
