@@ -5,10 +5,14 @@
 //! statistics, every run) and `DIR/compare.csv` (one row per run), both atomically.
 
 use crate::InputError;
-use crate::simulate::{fmt_f64, write_atomically};
+use crate::simulate::fmt_f64;
+use crate::track::{LoopArgs, SamplingArg, read_table};
 use anyhow::Context;
 use disturbances::Preset;
 use experiments::compare::{PAPER_CONTROLLERS, compare};
+use experiments::study::output::{OutputFile, check_writable, write_set};
+use experiments::{CaseSpec, DisturbanceSampling};
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 /// Arguments of `auvlab compare`.
@@ -24,16 +28,86 @@ pub struct CompareArgs {
     /// Disturbance preset (none, calm, paper, rough).
     #[arg(long, value_name = "PRESET", default_value_t = Preset::Paper)]
     pub disturbances: Preset,
-    /// Seeds ("samples"): a range FIRST..=LAST or a comma-separated list. Default 1..=8, the
-    /// paper's eight samples (the tuned defaults were tuned on seed 0: these are held out).
+    /// Seeds ("samples"): a range FIRST..=LAST or a comma-separated list, no seed twice.
+    /// Default 1..=8, the paper's eight samples (the tuned defaults were tuned on seeds
+    /// 101-104: these are held out).
     #[arg(long, value_name = "1..=8", default_value = "1..=8")]
     pub seeds: String,
+    /// A controller's parameters instead of its embedded defaults, NAME=FILE.toml (a tune
+    /// file or a parameter table); repeat the flag for several controllers.
+    #[arg(long, value_name = "NAME=FILE")]
+    pub params: Vec<String>,
     /// Worker threads (results do not depend on it).
     #[arg(long, short = 'j', value_name = "N")]
     pub threads: Option<usize>,
     /// Output directory for compare.json and compare.csv.
     #[arg(long, value_name = "DIR", default_value = "out/compare")]
     pub out: PathBuf,
+    /// Vehicle, step, duration, force limits and sampling of the loop.
+    #[command(flatten)]
+    pub case: LoopArgs,
+}
+
+/// The case of `trajectory` under `disturbances` with the loop flags, as data.
+pub(crate) fn case_spec(
+    trajectory: &str,
+    disturbances: Option<Preset>,
+    a: &LoopArgs,
+) -> anyhow::Result<CaseSpec> {
+    let tau_max = match a.tau_max.as_deref() {
+        None => None,
+        Some(v) if v.len() == 6 => {
+            CaseSpec::limits_from(&auv_core::Tau::from_iterator(v.iter().copied()))
+        }
+        Some(v) => {
+            return Err(InputError::from_display(format!(
+                "--tau-max needs 6 comma-separated values X,Y,Z,K,M,N, got {}",
+                v.len()
+            )));
+        }
+    };
+    let spec = CaseSpec {
+        trajectory: trajectory.to_string(),
+        disturbances,
+        step: a.step,
+        duration: a.duration,
+        tau_max,
+        vehicle: a.vehicle.as_ref().map(|p| p.display().to_string()),
+        sampling: match a.sampling {
+            SamplingArg::Held => DisturbanceSampling::HeldPerStep,
+            SamplingArg::Stage => DisturbanceSampling::PerStage,
+        },
+    };
+    spec.build(0).map_err(InputError::from_display)?;
+    Ok(spec)
+}
+
+/// `--params NAME=FILE` flags as parameter tables by controller.
+fn read_params(
+    flags: &[String],
+    controllers: &[String],
+) -> anyhow::Result<BTreeMap<String, toml::Table>> {
+    let mut out = BTreeMap::new();
+    for f in flags {
+        let (name, file) = f.split_once('=').ok_or_else(|| {
+            InputError::from_display(format!("--params: {f:?} is not NAME=FILE.toml"))
+        })?;
+        if !controllers.iter().any(|c| c == name) {
+            return Err(InputError::from_display(format!(
+                "--params: {name:?} is not among the controllers ({})",
+                controllers.join(", ")
+            )));
+        }
+        if out
+            .insert(name.to_string(), read_table(std::path::Path::new(file))?)
+            .is_some()
+        {
+            return Err(InputError::from_display(format!(
+                "--params: {name} is given twice"
+            )));
+        }
+    }
+    Ok(out)
 }
 
 pub(crate) fn parse_seeds(s: &str) -> anyhow::Result<Vec<u64>> {
@@ -67,6 +141,9 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| PAPER_CONTROLLERS.map(String::from).to_vec());
     let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let spec = case_spec(&args.trajectory, Some(args.disturbances), &args.case)?;
+    let params = read_params(&args.params, &names)?;
+    check_writable(&args.out).map_err(InputError::from_display)?;
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = args.threads {
@@ -76,9 +153,10 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     };
     let clock = std::time::Instant::now();
     let report = pool
-        .install(|| compare(&refs, &args.trajectory, Some(args.disturbances), &seeds))
+        .install(|| compare(&refs, params, &spec, &seeds))
         .map_err(InputError::from_display)?;
     let wall = clock.elapsed().as_secs_f64();
+    let papers = report.statistics.papers_case;
 
     say!(
         "Controller comparison on {} (disturbances {}, {} seeds {:?}), cost J of eq. (58):",
@@ -88,22 +166,29 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         seeds
     );
     say!(
-        "  {:<10} {:>9} {:>8} {:>9} {:>5} {:>9} {:>6} | {:>11} {:>9}",
+        "  {:<10} {:>9} {:>8} {:>9} {:>5} {:>9} {:>17} {:>6} {:>9}{}",
         "controller",
         "mean J",
         "sd",
         "median",
         "div.",
         "EP ours",
+        "EP 95 % CI",
         "wins",
-        "paper mean",
-        "EP paper"
+        "Wilcoxon p",
+        if papers {
+            format!(" | {:>11} {:>9}", "paper mean", "EP paper")
+        } else {
+            String::new()
+        }
     );
+    let stats = report.statistics.views.last().expect("a view");
     let first = &report.summary[0].controller;
-    for s in &report.summary {
+    for (s, st) in report.summary.iter().zip(&stats.controllers) {
         let ep = |v: f64| format!("{v:.1} %");
+        let vs = st.versus_first.as_ref();
         say!(
-            "  {:<10} {:>9.4} {:>8.4} {:>9.4} {:>5} {:>9} {:>6} | {:>11} {:>9}",
+            "  {:<10} {:>9.4} {:>8.4} {:>9.4} {:>5} {:>9} {:>17} {:>6} {:>9}{}",
             s.controller,
             s.mean,
             s.sd,
@@ -117,47 +202,100 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
             if s.controller == *first {
                 "—".into()
             } else {
+                vs.map_or("—".into(), |v| {
+                    format!(
+                        "[{:.1}, {:.1}] %",
+                        v.enhancement_ci.low, v.enhancement_ci.high
+                    )
+                })
+            },
+            if s.controller == *first {
+                "—".into()
+            } else {
                 format!("{}/{}", s.first_wins, s.samples)
             },
-            s.paper_mean.map_or("—".into(), |v| format!("{v:.4}")),
-            match s.paper_enhancement_percent {
-                Some(v) if s.controller != *first => ep(v),
-                _ => "—".into(),
-            },
+            vs.and_then(|v| v.wilcoxon.as_ref())
+                .map_or("—".into(), |w| format!("{:.3e}", w.p_value)),
+            if papers {
+                format!(
+                    " | {:>11} {:>9}",
+                    s.paper_mean.map_or("—".into(), |v| format!("{v:.4}")),
+                    match s.paper_enhancement_percent {
+                        Some(v) if s.controller != *first => ep(v),
+                        _ => "—".into(),
+                    }
+                )
+            } else {
+                String::new()
+            }
         );
     }
     say!(
         "  EP = (1 - J_{first} / J_other) x 100 % (eq. 64); wins = seeds on which {first} costs less."
     );
+    if papers {
+        say!(
+            "  The paper's columns are its printed Table 2 (its claims, for reference only): its absolute level\n  rests on unpublished choices (docs/studies.md); compare rankings and EP, not J."
+        );
+    } else {
+        say!(
+            "  This is not the paper's case 1 with its default settings: the paper's numbers are not shown."
+        );
+    }
+    let transient: Vec<String> = stats
+        .controllers
+        .iter()
+        .map(|c| {
+            format!(
+                "{} {:.0} %",
+                c.controller,
+                100.0 * c.cost_transient / c.cost.mean
+            )
+        })
+        .collect();
     say!(
-        "  The paper's columns are its printed Table 2, for reference only: its absolute level rests on\n  unpublished choices (docs/baselines.md); compare rankings and EP, not J."
+        "  share of J in the transient (t < 5 s): {}",
+        transient.join(", ")
     );
 
-    let json = serde_json::to_string_pretty(&report)?;
+    let json = serde_json::to_string_pretty(&serde_json::json!({
+        "provenance": crate::study::provenance(),
+        "comparison": report,
+    }))?;
     let mut csv = String::from(
-        "controller,seed,cost,ise,iae,mp,peak_position_error,peak_attitude_error,saturation_fraction,diverged,wall_time_s\n",
+        "controller,seed,cost,ise,iae,mp,peak_position_error,peak_attitude_error,saturation_fraction,diverged,wall_time_s,cost_transient,cost_steady,effort,chattering\n",
     );
-    for r in &report.samples {
-        csv.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{}\n",
-            r.controller,
-            r.seed,
-            fmt_f64(r.cost),
-            fmt_f64(r.ise),
-            fmt_f64(r.iae),
-            fmt_f64(r.mp),
-            fmt_f64(r.peak_position_error),
-            fmt_f64(r.peak_attitude_error),
-            fmt_f64(r.saturation_fraction),
-            r.diverged,
-            fmt_f64(r.wall_time_s)
-        ));
+    for s in &report.samples {
+        let r = &s.record;
+        csv.push_str(&format!("{},{}", r.controller, r.seed));
+        for v in [
+            r.cost,
+            r.ise,
+            r.iae,
+            r.mp,
+            r.peak_position_error,
+            r.peak_attitude_error,
+            r.saturation_fraction,
+        ] {
+            csv.push(',');
+            csv.push_str(&fmt_f64(v));
+        }
+        csv.push_str(&format!(",{},{}", r.diverged, fmt_f64(s.wall_time_s)));
+        for v in [r.cost_transient, r.cost_steady, r.effort, r.chattering] {
+            csv.push(',');
+            csv.push_str(&fmt_f64(v));
+        }
+        csv.push('\n');
     }
     let (jp, cp) = (args.out.join("compare.json"), args.out.join("compare.csv"));
-    write_atomically(&jp, json.as_bytes())
-        .with_context(|| format!("cannot write {}", jp.display()))?;
-    write_atomically(&cp, csv.as_bytes())
-        .with_context(|| format!("cannot write {}", cp.display()))?;
+    write_set(
+        &args.out,
+        &[
+            OutputFile::text("compare.json", json),
+            OutputFile::text("compare.csv", csv),
+        ],
+    )
+    .map_err(InputError::from_display)?;
     say!(
         "  {} runs in {wall:.1} s; wrote {} and {}",
         report.samples.len(),

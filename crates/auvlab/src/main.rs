@@ -18,6 +18,7 @@ mod compare;
 mod optimize;
 mod scenario;
 mod simulate;
+mod study;
 mod track;
 mod tune;
 
@@ -44,6 +45,13 @@ enum Command {
     Tune(tune::TuneArgs),
     /// Compare controllers over several seeds: the paper's Table 2 and eq. (64), quick form.
     Compare(compare::CompareArgs),
+    /// Run one of the paper's studies (population, convergence, tracking, table2): resumable,
+    /// shardable, with statistics.
+    Study(study::StudyArgs),
+    /// Join the shard folders of one study into one folder with every result.
+    Merge(study::MergeArgs),
+    /// Print a Slurm driver script: an array job of K study shards and a merge job after them.
+    SlurmScript(study::SlurmArgs),
 }
 
 /// An error that is the user's input, not the program's failure: exit code 2.
@@ -66,6 +74,9 @@ fn main() -> ExitCode {
         Command::Track(args) => track::run(args),
         Command::Tune(args) => tune::run(args),
         Command::Compare(args) => compare::run(args),
+        Command::Study(args) => study::run(args),
+        Command::Merge(args) => study::run_merge(args),
+        Command::SlurmScript(args) => study::run_slurm(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

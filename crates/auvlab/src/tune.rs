@@ -83,7 +83,7 @@ pub struct TuneArgs {
 }
 
 /// The command line as typed, shell-quoted where needed (recorded in the output file).
-fn command_line() -> String {
+pub(crate) fn command_line() -> String {
     let mut parts = vec!["auvlab".to_string()];
     for a in std::env::args().skip(1) {
         let plain = !a.is_empty()

@@ -39,7 +39,7 @@ pub const FAIL_POSITION_ERROR: f64 = 100.0;
 pub const FAIL_COST_SCALE: f64 = 1e5;
 
 /// How the disturbance is sampled within an RK4 step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DisturbanceSampling {
     /// Evaluated at each of RK4's four stages (t, state of the stage): the disturbance is a

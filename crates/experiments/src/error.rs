@@ -44,6 +44,26 @@ pub enum ExperimentError {
     /// The optimiser refused its settings or failed.
     #[error("optimiser: {0}")]
     Optimiser(String),
+    /// A study's settings or folders do not fit (another configuration in the output
+    /// folder, shards that do not cover the study, a repeated name…).
+    #[error("{field}: {message}")]
+    Study {
+        /// The setting or folder at fault (the CLI flag's name).
+        field: String,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
+    /// A result could not be read or written.
+    #[error("{path}: {message}")]
+    Output {
+        /// The file or folder.
+        path: String,
+        /// The cause.
+        message: String,
+    },
+    /// A statistic could not be computed.
+    #[error(transparent)]
+    Stats(#[from] auvlab_stats::StatsError),
 }
 
 impl ExperimentError {

@@ -15,7 +15,10 @@
 //! * [`tuning`]: closed-loop tuning, a controller's tunable vector as an optimiser's problem
 //!   (ANSIGWO = ANS tuned by IGWO, ANFSGA = ANFS tuned by GA);
 //! * [`compare`]: the paper's controller comparison (Table 2, eq. 64) in its quick form;
-//! * [`replay`]: a recorded force sequence played back open loop ([`Replay`]).
+//! * [`replay`]: a recorded force sequence played back open loop ([`Replay`]);
+//! * [`spec`]: a case as data ([`CaseSpec`]), what studies record and rebuild;
+//! * [`study`]: the paper's Section 4 as resumable, shardable studies (population,
+//!   convergence, tracking, Table 2) with their statistics.
 //!
 //! Choices and measured figures: `docs/experiments.md`.
 
@@ -28,6 +31,8 @@ mod error;
 pub mod metrics;
 pub mod reference;
 pub mod replay;
+pub mod spec;
+pub mod study;
 pub mod tuning;
 
 pub use case::Case;
@@ -41,6 +46,7 @@ pub use error::ExperimentError;
 pub use metrics::{Metrics, MetricsAccumulator};
 pub use reference::{PaperCase1, Prefilter, Spiral, StraightLine, Trajectory};
 pub use replay::{ForceRecord, Replay};
+pub use spec::CaseSpec;
 pub use tuning::{TuneReport, TuneSettings, TuningProblem, tune};
 
 /// The crate's error type under its conventional name.

@@ -147,6 +147,21 @@ fn run_generic<S: Solver + Clone>(
 }
 
 impl AlgorithmConfig {
+    /// The smallest population the algorithm works with.
+    pub fn min_population(&self) -> usize {
+        match self {
+            AlgorithmConfig::Igwo(a) => a.min_population(),
+            AlgorithmConfig::IgwoDlh(a) => a.min_population(),
+            AlgorithmConfig::Gwo(a) => a.min_population(),
+            AlgorithmConfig::Sma(a) => a.min_population(),
+            AlgorithmConfig::Ga(a) => a.min_population(),
+            AlgorithmConfig::Pso(a) => a.min_population(),
+            AlgorithmConfig::Goa(a) => a.min_population(),
+            AlgorithmConfig::Qpso(a) => a.min_population(),
+            AlgorithmConfig::Random(a) => a.min_population(),
+        }
+    }
+
     /// One run.
     pub fn run(
         &self,

@@ -1,0 +1,461 @@
+//! End-to-end checks of `auvlab study` and `auvlab merge` at small budgets: results are the
+//! same for any number of threads, any sharding and any interruption; a run's recorded
+//! `auvlab tune` command reproduces its cost; best-so-far never rises; the enhancement and
+//! the p-values recompute from the data files; bad input exits 2 and keeps what was written.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn auvlab() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_auvlab"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("auvlab-study-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn run(args: &[&str]) -> Output {
+    auvlab().args(args).output().unwrap()
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{:?}: {}",
+        args,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn fails(args: &[&str], needle: &str) -> String {
+    let out = run(args);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err:?} lacks {needle:?}");
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+/// Every file of a study folder that must be reproducible (all but the manifest, which
+/// records the command line, and timing.csv), by relative path.
+fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    fn walk(base: &Path, d: &Path, out: &mut BTreeMap<String, Vec<u8>>) {
+        for e in std::fs::read_dir(d).unwrap().flatten() {
+            let p = e.path();
+            let rel = p.strip_prefix(base).unwrap().display().to_string();
+            if p.is_dir() {
+                if rel != "runs" {
+                    walk(base, &p, out);
+                }
+            } else if rel != "manifest.json" && rel != "timing.csv" {
+                out.insert(rel, std::fs::read(&p).unwrap());
+            }
+        }
+    }
+    let mut out = BTreeMap::new();
+    walk(dir, dir, &mut out);
+    out
+}
+
+fn assert_same(a: &Path, b: &Path) {
+    let (x, y) = (results(a), results(b));
+    assert_eq!(
+        x.keys().collect::<Vec<_>>(),
+        y.keys().collect::<Vec<_>>(),
+        "{} vs {}",
+        a.display(),
+        b.display()
+    );
+    for (k, v) in &x {
+        assert!(
+            v == &y[k],
+            "{k} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+const SMALL: [&str; 8] = [
+    "--algorithms",
+    "igwo,ga",
+    "--populations",
+    "5,6",
+    "--runs",
+    "2",
+    "--iters",
+    "3",
+];
+
+fn population(out: &Path, extra: &[&str]) -> String {
+    let o = out.to_str().unwrap();
+    let mut args = vec!["study", "population", "-q", "--out", o];
+    args.extend(SMALL);
+    args.extend(extra);
+    ok(&args)
+}
+
+fn csv(path: &Path) -> Vec<BTreeMap<String, String>> {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let h = r.headers().unwrap().clone();
+    r.records()
+        .map(|rec| {
+            h.iter()
+                .zip(rec.unwrap().iter())
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn results_do_not_depend_on_threads_shards_or_interruption() {
+    let base = tmp("det");
+    let (one, two) = (base.join("j1"), base.join("j2"));
+    population(&one, &["--jobs", "1"]);
+    population(&two, &["--jobs", "2"]);
+    assert_same(&one, &two);
+    let rows = csv(&one.join("runs.csv"));
+    assert_eq!(rows.len(), 8);
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r["run"], i.to_string());
+    }
+    // Common random numbers: replicate r has the same seeds in every cell.
+    let seeds: Vec<(&str, &str)> = rows
+        .iter()
+        .filter(|r| r["replicate"] == "1")
+        .map(|r| (r["seed"].as_str(), r["case_seed"].as_str()))
+        .collect();
+    assert!(seeds.windows(2).all(|w| w[0] == w[1]), "{seeds:?}");
+
+    // Three shards, merged.
+    let shards: Vec<PathBuf> = (0..3).map(|i| base.join(format!("s{i}"))).collect();
+    for (i, s) in shards.iter().enumerate() {
+        let out = population(s, &["--shard", &i.to_string(), "--shards", "3"]);
+        assert!(out.contains("merge"), "{out}");
+        assert!(!s.join("summary.json").exists());
+    }
+    // Two of three shards do not cover the study.
+    let merged = base.join("merged");
+    let m = merged.to_str().unwrap();
+    fails(
+        &[
+            "merge",
+            "--out",
+            m,
+            shards[0].to_str().unwrap(),
+            shards[1].to_str().unwrap(),
+        ],
+        "missing",
+    );
+    let mut args = vec!["merge", "--out", m];
+    args.extend(shards.iter().map(|s| s.to_str().unwrap()));
+    ok(&args);
+    assert_same(&one, &merged);
+
+    // An interrupted study (runs lost) resumes to the same files.
+    for f in ["000001.json", "000006.json"] {
+        std::fs::remove_file(one.join("runs").join(f)).unwrap();
+    }
+    std::fs::remove_file(one.join("summary.json")).unwrap();
+    let out = population(&one, &[]);
+    assert!(out.contains("2 runs simulated, 6 reused"), "{out}");
+    assert_same(&one, &two);
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn a_killed_study_resumes_to_the_same_files() {
+    let base = tmp("kill");
+    let (full, killed) = (base.join("full"), base.join("killed"));
+    let args = |o: &Path| {
+        vec![
+            "study".to_string(),
+            "population".into(),
+            "-q".into(),
+            "--jobs".into(),
+            "1".into(),
+            "--out".into(),
+            o.display().to_string(),
+            "--algorithms".into(),
+            "pso".into(),
+            "--populations".into(),
+            "8".into(),
+            "--runs".into(),
+            "6".into(),
+            "--iters".into(),
+            "8".into(),
+        ]
+    };
+    let a: Vec<String> = args(&full);
+    ok(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    // Kill it (SIGKILL) after its second run file, at several points.
+    for after in [1, 3] {
+        let mut child = auvlab().args(args(&killed)).spawn().unwrap();
+        let runs = killed.join("runs");
+        let t = std::time::Instant::now();
+        loop {
+            let n = std::fs::read_dir(&runs).map(|d| d.count()).unwrap_or(0);
+            if n >= after || t.elapsed().as_secs() > 60 {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        child.kill().unwrap();
+        child.wait().unwrap();
+    }
+    let a: Vec<String> = args(&killed);
+    let out = ok(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(out.contains("reused"), "{out}");
+    assert_same(&full, &killed);
+    let files = std::fs::read_dir(killed.join("runs"))
+        .unwrap()
+        .flatten()
+        .count();
+    assert_eq!(files, 6, "no run lost or duplicated");
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn a_recorded_tune_command_reproduces_its_run_and_best_so_far_never_rises() {
+    let base = tmp("cmd");
+    let dir = base.join("pop");
+    population(&dir, &[]);
+    let rows = csv(&dir.join("runs.csv"));
+    let row = &rows[5];
+    let file = base.join("run.toml");
+    let cmd = row["command"].replace("--out run.toml", &format!("--out {}", file.display()));
+    let args: Vec<&str> = cmd.split_whitespace().skip(1).collect();
+    ok(&[args.as_slice(), &["-q"]].concat());
+    let table: toml::Table = toml::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let cost = table["cost"].as_float().unwrap();
+    let recorded: f64 = row["cost"].parse().unwrap();
+    assert_eq!(cost.to_bits(), recorded.to_bits(), "{cmd}");
+    // The parameters too.
+    const FIXED: [&str; 12] = [
+        "run",
+        "algorithm",
+        "population",
+        "replicate",
+        "seed",
+        "case_seed",
+        "cost",
+        "heldout_cost",
+        "evaluations",
+        "iterations",
+        "diverged",
+        "command",
+    ];
+    assert_eq!(row.len(), FIXED.len() + 36, "the 36 ANS parameters");
+    for (k, v) in row.iter().filter(|(k, _)| !FIXED.contains(&k.as_str())) {
+        let p = table[k.as_str()].as_float().unwrap();
+        assert_eq!(p.to_bits(), v.parse::<f64>().unwrap().to_bits(), "{k}");
+    }
+    // Best-so-far never rises, in every run and in the convergence table's medians.
+    for e in std::fs::read_dir(dir.join("runs")).unwrap().flatten() {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(e.path()).unwrap()).unwrap();
+        let h: Vec<f64> = serde_json::from_value(v["record"]["history"].clone()).unwrap();
+        assert_eq!(h.len(), 4);
+        assert!(h.windows(2).all(|w| w[1] <= w[0]), "{h:?}");
+    }
+    let conv = csv(&dir.join("convergence.csv"));
+    assert_eq!(conv.len(), 4 * 4);
+    for w in conv.windows(2) {
+        if w[0]["algorithm"] == w[1]["algorithm"] && w[0]["population"] == w[1]["population"] {
+            let (a, b): (f64, f64) = (w[0]["max"].parse().unwrap(), w[1]["max"].parse().unwrap());
+            assert!(b <= a);
+        }
+    }
+    // The convergence study reuses these runs: nothing simulated twice.
+    let c = base.join("conv");
+    let out = ok(&[
+        "study",
+        "convergence",
+        "-q",
+        "--out",
+        c.to_str().unwrap(),
+        "--from",
+        dir.to_str().unwrap(),
+        "--algorithms",
+        "igwo,ga",
+        "--populations",
+        "5,6",
+        "--runs",
+        "2",
+        "--iters",
+        "3",
+    ]);
+    assert!(out.contains("0 runs simulated, 8 reused"), "{out}");
+    let t1 = csv(&c.join("table1.csv"));
+    assert_eq!(t1.len(), 2, "iteration 1 and the last iteration (3)");
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn table2_statistics_recompute_from_its_runs() {
+    let base = tmp("t2");
+    let d = base.join("t2");
+    ok(&[
+        "study",
+        "table2",
+        "-q",
+        "--out",
+        d.to_str().unwrap(),
+        "--controllers",
+        "ans,anfsmc",
+        "--samples",
+        "9",
+    ]);
+    let runs = csv(&d.join("runs.csv"));
+    assert_eq!(runs.len(), 18);
+    let costs = |c: &str, n: usize| -> Vec<f64> {
+        runs.iter()
+            .filter(|r| r["controller"] == c)
+            .take(n)
+            .map(|r| r["cost"].parse().unwrap())
+            .collect()
+    };
+    let stats = csv(&d.join("table2_stats.csv"));
+    assert_eq!(stats.len(), 2, "the paper's 8 samples and all 9");
+    for s in &stats {
+        let n: usize = s["samples"].parse().unwrap();
+        let (a, b) = (costs("ans", n), costs("anfsmc", n));
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let ep = (1.0 - mean(&a) / mean(&b)) * 100.0;
+        let got: f64 = s["enhancement_percent"].parse().unwrap();
+        assert!(
+            (got - ep).abs() <= 1e-12 * ep.abs().max(1.0),
+            "{got} vs {ep}"
+        );
+        let w = auvlab_stats::wilcoxon_signed_rank(&a, &b).unwrap();
+        let p: f64 = s["wilcoxon_p"].parse().unwrap();
+        assert_eq!(p.to_bits(), w.p_value.to_bits());
+        let lo: f64 = s["enhancement_low"].parse().unwrap();
+        let hi: f64 = s["enhancement_high"].parse().unwrap();
+        assert!(lo <= got && got <= hi, "{lo} {got} {hi}");
+        let wins = a.iter().zip(&b).filter(|(x, y)| x < y).count();
+        assert_eq!(s["first_wins"], wins.to_string());
+    }
+    // The transient and steady parts add up to J, per run.
+    for r in &runs {
+        let (j, t, s): (f64, f64, f64) = (
+            r["cost"].parse().unwrap(),
+            r["cost_transient"].parse().unwrap(),
+            r["cost_steady"].parse().unwrap(),
+        );
+        assert!((t + s - j).abs() <= 1e-9 * j, "{t} + {s} vs {j}");
+        assert!(t > 0.5 * j, "the 4-m x transient dominates: {t} of {j}");
+    }
+    // The paper's case with the shipped defaults: its columns stand beside ours.
+    let table = std::fs::read_to_string(d.join("table2.md")).unwrap();
+    assert!(
+        table.contains("paper ans"),
+        "ans and anfsmc on case 1 are the paper's"
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn bad_study_input_exits_2_and_keeps_what_was_written() {
+    let base = tmp("bad");
+    let o = base.join("x");
+    let out = o.to_str().unwrap();
+    fails(&["study", "fig3", "--out", out], "unknown study");
+    fails(
+        &[
+            "study",
+            "population",
+            "--out",
+            out,
+            "--algorithms",
+            "igwo,foo",
+        ],
+        "foo",
+    );
+    fails(
+        &[
+            "study",
+            "population",
+            "--out",
+            out,
+            "--algorithms",
+            "igwo",
+            "--populations",
+            "2",
+        ],
+        "at least 3",
+    );
+    fails(
+        &["study", "population", "--out", out, "--samples", "3"],
+        "--samples",
+    );
+    fails(
+        &["study", "table2", "--out", out, "--controllers", "ans,pid"],
+        "pid",
+    );
+    fails(
+        &["study", "table2", "--out", out, "--controllers", "ans,ans"],
+        "twice",
+    );
+    fails(
+        &[
+            "study",
+            "population",
+            "--out",
+            out,
+            "--shard",
+            "3",
+            "--shards",
+            "3",
+        ],
+        "shard",
+    );
+    fails(
+        &[
+            "study",
+            "convergence",
+            "--out",
+            out,
+            "--populations",
+            "igwo=25",
+        ],
+        "no population for",
+    );
+    // An output folder of another configuration is refused, and left as it was.
+    population(&o, &[]);
+    let before = results(&o);
+    let e = fails(
+        &[
+            "study",
+            "population",
+            "-q",
+            "--out",
+            out,
+            "--algorithms",
+            "igwo,ga",
+            "--populations",
+            "5,6",
+            "--runs",
+            "2",
+            "--iters",
+            "4",
+        ],
+        "another configuration",
+    );
+    assert!(e.contains("--force") && e.contains("base"), "{e}");
+    assert_eq!(before, results(&o));
+    // A file where the folder should be.
+    let f = base.join("file");
+    std::fs::write(&f, "x").unwrap();
+    fails(
+        &["study", "table2", "--out", f.to_str().unwrap()],
+        "not a folder",
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -1,0 +1,159 @@
+//! A closed-loop case as data: what a study records in its manifest and rebuilds a
+//! [`Case`] from for any seed, and the `auvlab` flags that build the same case.
+
+use crate::closed_loop::{ClosedLoopSettings, DisturbanceSampling};
+use crate::{Case, ExperimentError, Trajectory};
+use auv_core::Tau;
+use auv_dynamics::{Remus, RemusParams};
+use disturbances::Preset;
+use serde::{Deserialize, Serialize};
+
+/// Everything of a [`Case`] but its seed, serialisable (limits: `null` is no limit).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseSpec {
+    /// The reference (`paper`, `straight`, `spiral`).
+    pub trajectory: String,
+    /// The disturbance preset; `None`: no disturbance, nominal plant.
+    pub disturbances: Option<Preset>,
+    /// Control and integration step (s).
+    pub step: f64,
+    /// Duration (s); `None`: the trajectory's.
+    pub duration: Option<f64>,
+    /// Per-axis force limits; `None`: [`crate::DEFAULT_TAU_MAX`]; a `None` axis is unlimited.
+    pub tau_max: Option<[Option<f64>; 6]>,
+    /// A vehicle file; `None`: the embedded Prestero REMUS 100.
+    pub vehicle: Option<String>,
+    /// Disturbance sampling within a step.
+    pub sampling: DisturbanceSampling,
+}
+
+impl CaseSpec {
+    /// The default case of `trajectory` under `disturbances` (what `auvlab track` builds
+    /// without loop flags).
+    pub fn standard(trajectory: &str, disturbances: Option<Preset>) -> Self {
+        Self {
+            trajectory: trajectory.to_string(),
+            disturbances,
+            step: crate::closed_loop::DEFAULT_STEP,
+            duration: None,
+            tau_max: None,
+            vehicle: None,
+            sampling: DisturbanceSampling::default(),
+        }
+    }
+
+    /// Whether this is the paper's case 1 under the `paper` disturbances with every loop
+    /// setting at its default: the only case where the paper's numbers may stand beside ours.
+    pub fn is_papers_case(&self) -> bool {
+        *self == Self::standard("paper", Some(Preset::Paper))
+    }
+
+    /// The force limits as a vector (∞ for an unlimited axis).
+    pub fn tau_max(&self) -> Tau {
+        match self.tau_max {
+            None => crate::DEFAULT_TAU_MAX,
+            Some(v) => Tau::from_iterator(v.iter().map(|x| x.unwrap_or(f64::INFINITY))),
+        }
+    }
+
+    /// Limits from a vector (∞ becomes an unlimited axis; the default stays `None`).
+    pub fn limits_from(tau: &Tau) -> Option<[Option<f64>; 6]> {
+        (*tau != crate::DEFAULT_TAU_MAX)
+            .then(|| std::array::from_fn(|j| tau[j].is_finite().then_some(tau[j])))
+    }
+
+    /// The nominal vehicle.
+    pub fn vehicle(&self) -> Result<Remus, ExperimentError> {
+        match &self.vehicle {
+            None => Ok(Remus::prestero()),
+            Some(p) => Ok(Remus::new(RemusParams::from_file(std::path::Path::new(
+                p,
+            ))?)?),
+        }
+    }
+
+    /// The case for `seed`.
+    pub fn build(&self, seed: u64) -> Result<Case, ExperimentError> {
+        self.build_with(&self.vehicle()?, seed)
+    }
+
+    /// The case for `seed` on an already-read nominal vehicle.
+    pub fn build_with(&self, nominal: &Remus, seed: u64) -> Result<Case, ExperimentError> {
+        let reference = Trajectory::by_name(&self.trajectory)?;
+        let mut settings = ClosedLoopSettings::for_trajectory(&reference);
+        settings.step = self.step;
+        if let Some(d) = self.duration {
+            settings.duration = d;
+        }
+        settings.sampling = self.sampling;
+        Case::new(
+            nominal.clone(),
+            reference,
+            settings,
+            self.tau_max(),
+            self.disturbances,
+            seed,
+        )
+    }
+
+    /// The `auvlab` flags (of `track`, `tune` and `compare`) that build this case, defaults
+    /// left out.
+    pub fn flags(&self) -> Vec<String> {
+        let mut f = vec!["--trajectory".to_string(), self.trajectory.clone()];
+        if let Some(p) = self.disturbances {
+            f.extend(["--disturbances".into(), p.name().into()]);
+        }
+        if self.step != crate::closed_loop::DEFAULT_STEP {
+            f.extend(["--step".into(), self.step.to_string()]);
+        }
+        if let Some(d) = self.duration {
+            f.extend(["--duration".into(), d.to_string()]);
+        }
+        if let Some(t) = self.tau_max {
+            let v: Vec<String> = t
+                .iter()
+                .map(|x| x.map_or("inf".to_string(), |v| v.to_string()))
+                .collect();
+            f.extend(["--tau-max".into(), v.join(",")]);
+        }
+        if let Some(v) = &self.vehicle {
+            f.extend(["--vehicle".into(), v.clone()]);
+        }
+        if self.sampling == DisturbanceSampling::PerStage {
+            f.extend(["--sampling".into(), "stage".into()]);
+        }
+        f
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_standard_spec_builds_the_standard_case() {
+        let s = CaseSpec::standard("paper", Some(Preset::Paper));
+        assert!(s.is_papers_case());
+        let a = s.build(3).unwrap().evaluate("ans", None).unwrap();
+        let b = Case::standard("paper", Some(Preset::Paper), 3)
+            .unwrap()
+            .evaluate("ans", None)
+            .unwrap();
+        assert_eq!(a.cost().to_bits(), b.cost().to_bits());
+        assert_eq!(
+            s.flags(),
+            ["--trajectory", "paper", "--disturbances", "paper"]
+        );
+        let mut t = s.clone();
+        t.tau_max =
+            CaseSpec::limits_from(&Tau::new(100.0, 8000.0, 1000.0, 10.0, 200.0, f64::INFINITY));
+        assert!(!t.is_papers_case());
+        assert_eq!(t.tau_max()[5], f64::INFINITY);
+        assert!(
+            t.flags()
+                .join(" ")
+                .contains("--tau-max 100,8000,1000,10,200,inf")
+        );
+        assert_eq!(CaseSpec::limits_from(&crate::DEFAULT_TAU_MAX), None);
+    }
+}
