@@ -12,6 +12,7 @@ use experiments::study::tuning::{
     ConvergenceStudy, PAPER_BEST_POPULATION, PopulationChoice, PopulationStudy, STUDY_ALGORITHMS,
     STUDY_POPULATIONS, TuningBase,
 };
+use experiments::study::variance::VarianceStudy;
 use experiments::study::{
     AnyStudy, Executor, Outcome, Progress, Provenance, STUDY_NAMES, Shard, Study, manifest_of,
     merge,
@@ -29,7 +30,8 @@ const QUICK_ITERS: usize = 20;
 #[derive(Debug, clap::Args)]
 pub struct StudyArgs {
     /// The study: population (Fig. 3), convergence (Table 1, Fig. 4), tracking (Figs. 5-8),
-    /// table2 (Table 2, Fig. 9, eq. 64).
+    /// table2 (Table 2, Fig. 9, eq. 64), tuning-variance (the shipped defaults' tuning
+    /// repeated with K optimiser seeds).
     #[arg(value_name = "NAME")]
     pub name: String,
     /// Real, smaller budgets (population/convergence: 3 runs of 20 iterations; table2: 8
@@ -40,9 +42,10 @@ pub struct StudyArgs {
     /// else every core.
     #[arg(long, short = 'j', value_name = "N")]
     pub jobs: Option<usize>,
-    /// Master seed S: every run's seeds derive only from S and the run's index.
-    #[arg(long, value_name = "S", default_value_t = 1)]
-    pub seed: u64,
+    /// Master seed S: every run's seeds derive only from S and the run's index. Default 1
+    /// (tuning-variance: 0, whose first tuning seed reproduces the shipped defaults).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
     /// Run only the indices ≡ I (mod K) (with --shards K); join the folders with `auvlab merge`.
     /// Default: from Slurm's array variables (SLURM_ARRAY_TASK_ID, and SLURM_ARRAY_TASK_COUNT
     /// or SLURM_ARRAY_TASK_MIN/MAX) when they are set, else the whole study.
@@ -84,6 +87,12 @@ pub struct StudyArgs {
     /// tracking: trajectories, comma-separated (default: paper, straight, spiral).
     #[arg(long, value_name = "A,B,…", value_delimiter = ',')]
     pub trajectories: Option<Vec<String>>,
+    /// tuning-variance: optimiser seeds per controller (default 10; quick 3).
+    #[arg(long, value_name = "K")]
+    pub tuning_seeds: Option<usize>,
+    /// tuning-variance: population of every tuning run (default 25; quick 10).
+    #[arg(long, value_name = "N")]
+    pub pop: Option<usize>,
     /// No progress bar.
     #[arg(long, short = 'q')]
     pub quiet: bool,
@@ -148,7 +157,7 @@ fn parse_list(flag: &str, s: &str) -> anyhow::Result<Vec<usize>> {
 }
 
 fn tuning_base(args: &StudyArgs) -> anyhow::Result<TuningBase> {
-    let mut base = TuningBase::paper(args.seed);
+    let mut base = TuningBase::paper(args.seed.unwrap_or(1));
     if args.quick {
         base.replicates = QUICK_RUNS;
         base.iterations = QUICK_ITERS;
@@ -273,6 +282,15 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
         ("--trajectories", args.trajectories.is_some()),
     ];
     let from = args.from.is_some();
+    if args.name != "tuning-variance" {
+        refuse(
+            &args.name,
+            &[
+                ("--tuning-seeds", args.tuning_seeds.is_some()),
+                ("--pop", args.pop.is_some()),
+            ],
+        )?;
+    }
     Ok(match args.name.as_str() {
         "population" => {
             refuse("population", &loop_flags)?;
@@ -315,7 +333,7 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
                             .to_vec()
                     }),
                     Some(Preset::Paper),
-                    args.seed,
+                    args.seed.unwrap_or(1),
                 )
                 .map_err(input)?,
             )
@@ -339,10 +357,39 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
                         .unwrap_or_else(|| PAPER_CONTROLLERS.map(String::from).to_vec()),
                     BTreeMap::new(),
                     CaseSpec::standard("paper", Some(Preset::Paper)),
-                    Table2Study::consecutive_seeds(args.seed, samples).map_err(input)?,
+                    Table2Study::consecutive_seeds(args.seed.unwrap_or(1), samples)
+                        .map_err(input)?,
                 )
                 .map_err(input)?,
             )
+        }
+        "tuning-variance" => {
+            refuse("tuning-variance", &loop_flags)?;
+            refuse(
+                "tuning-variance",
+                &[
+                    ("--algorithms", args.algorithms.is_some()),
+                    ("--populations", args.populations.is_some()),
+                    ("--runs", args.runs.is_some()),
+                    ("--from", from),
+                ],
+            )?;
+            let mut v = VarianceStudy::shipped(
+                args.seed.unwrap_or(0),
+                args.tuning_seeds.unwrap_or(if args.quick { 3 } else { 10 }),
+            );
+            if args.quick {
+                v.population = 10;
+                v.iterations = 10;
+            }
+            if let Some(p) = args.pop {
+                v.population = p;
+            }
+            if let Some(t) = args.iters {
+                v.iterations = t;
+            }
+            v.validate().map_err(input)?;
+            AnyStudy::Variance(v)
         }
         other => {
             return Err(input(format!(
@@ -376,6 +423,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<()> {
         AnyStudy::Convergence(s) => execute(s, &args, shard, &sources),
         AnyStudy::Tracking(s) => execute(s, &args, shard, &sources),
         AnyStudy::Table2(s) => execute(s, &args, shard, &sources),
+        AnyStudy::Variance(s) => execute(s, &args, shard, &sources),
     })?;
     report(&args.name, &args.out, &outcome);
     if let (AnyStudy::Convergence(_), Some(f)) = (&study, &args.from)
@@ -462,6 +510,7 @@ pub fn run_merge(args: MergeArgs) -> anyhow::Result<()> {
         AnyStudy::Convergence(s) => merge(s, &args.shards, &args.out, p),
         AnyStudy::Tracking(s) => merge(s, &args.shards, &args.out, p),
         AnyStudy::Table2(s) => merge(s, &args.shards, &args.out, p),
+        AnyStudy::Variance(s) => merge(s, &args.shards, &args.out, p),
     }
     .map_err(input)?;
     report(&name, &args.out, &o);

@@ -27,6 +27,7 @@ pub mod output;
 pub mod table2;
 pub mod tracking;
 pub mod tuning;
+pub mod variance;
 
 use crate::ExperimentError;
 use output::{OutputFile, check_writable, io_error, recover, write_atomically, write_set};
@@ -611,10 +612,18 @@ pub enum AnyStudy {
     Tracking(tracking::TrackingStudy),
     /// [`table2::Table2Study`].
     Table2(table2::Table2Study),
+    /// [`variance::VarianceStudy`].
+    Variance(variance::VarianceStudy),
 }
 
 /// The study names, in the order of the paper's Section 4.
-pub const STUDY_NAMES: [&str; 4] = ["population", "convergence", "tracking", "table2"];
+pub const STUDY_NAMES: [&str; 5] = [
+    "population",
+    "convergence",
+    "tracking",
+    "table2",
+    "tuning-variance",
+];
 
 impl AnyStudy {
     /// The study `name` with configuration `config` (as [`Study::config`] wrote it).
@@ -670,6 +679,11 @@ impl AnyStudy {
                     t.case,
                     t.seeds,
                 )?)
+            }
+            "tuning-variance" => {
+                let v: variance::VarianceStudy = field(config, "")?;
+                v.validate()?;
+                AnyStudy::Variance(v)
             }
             other => {
                 return Err(ExperimentError::UnknownName {
