@@ -9,6 +9,14 @@ pub enum DynamicsError {
     /// A vehicle file could not be read or parsed (missing or unknown field, wrong type).
     #[error("vehicle file: {0}")]
     VehicleFile(String),
+    /// A vehicle name that is not one of the embedded vehicles.
+    #[error("unknown vehicle {name:?} (allowed names: {allowed})")]
+    UnknownVehicle {
+        /// The name given.
+        name: String,
+        /// The allowed names, comma-separated.
+        allowed: String,
+    },
     /// A value breaks a rule.
     #[error("invalid {field} = {value}: {rule}")]
     Invalid {

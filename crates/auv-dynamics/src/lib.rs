@@ -36,4 +36,4 @@ pub use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 pub use error::DynamicsError;
 pub use forms::{EulerForm, QuaternionForm, VehicleState};
 pub use model::{BodyCurrent, Remus, body_current};
-pub use params::{PRESTERO_REMUS_TOML, RemusParams};
+pub use params::{PRESTERO_REMUS_TOML, PRESTERO_YVV131_TOML, RemusParams, VEHICLE_NAMES};

@@ -66,6 +66,12 @@ impl Remus {
         Self::new(RemusParams::prestero()).expect("embedded vehicle is valid")
     }
 
+    /// The embedded vehicle `name` ([`crate::VEHICLE_NAMES`]: `prestero`, `prestero-yvv131`)
+    /// with default limits; an unknown name is an error listing the allowed ones.
+    pub fn named(name: &str) -> Result<Self, DynamicsError> {
+        Self::new(RemusParams::by_name(name)?)
+    }
+
     /// Builds the model; fails if the parameters are invalid or M_s is not positive definite.
     pub fn new(params: RemusParams) -> Result<Self, DynamicsError> {
         params.validate()?;

@@ -11,6 +11,18 @@ use serde::{Deserialize, Serialize};
 /// The embedded default vehicle file (Prestero's REMUS 100).
 pub const PRESTERO_REMUS_TOML: &str = include_str!("../data/remus-prestero.toml");
 
+/// The embedded variant of [`PRESTERO_REMUS_TOML`] with the symmetric cross-flow drag
+/// Y_v|v| = −131 kg/m (= Z_w|w|) instead of the thesis table's −1310, believed to be a typo
+/// (`docs/model.md`). Every other coefficient is the default's.
+pub const PRESTERO_YVV131_TOML: &str = include_str!("../data/remus-prestero-yvv131.toml");
+
+/// Names accepted by [`RemusParams::by_name`] (and `--vehicle NAME`), with the embedded file
+/// each selects: `prestero` (the default, Y_v|v| = −1310) and `prestero-yvv131` (Y_v|v| = −131).
+pub const VEHICLE_NAMES: [(&str, &str); 2] = [
+    ("prestero", PRESTERO_REMUS_TOML),
+    ("prestero-yvv131", PRESTERO_YVV131_TOML),
+];
+
 /// Every coefficient of Prestero's REMUS model, SI units, angles in radians.
 ///
 /// Body-frame origin at the centre of buoyancy; x forward, y starboard, z down. Each
@@ -170,6 +182,22 @@ impl RemusParams {
     /// Prestero's REMUS 100 (the embedded default).
     pub fn prestero() -> Self {
         Self::from_toml_str(PRESTERO_REMUS_TOML).expect("embedded vehicle file is valid")
+    }
+
+    /// The embedded vehicle called `name` (one of [`VEHICLE_NAMES`]); any other name is a
+    /// [`DynamicsError::UnknownVehicle`] that lists the allowed ones.
+    pub fn by_name(name: &str) -> Result<Self, DynamicsError> {
+        match VEHICLE_NAMES.iter().find(|(n, _)| *n == name) {
+            Some((_, text)) => Self::from_toml_str(text),
+            None => Err(DynamicsError::UnknownVehicle {
+                name: name.to_string(),
+                allowed: VEHICLE_NAMES
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            }),
+        }
     }
 
     /// Parses and validates a vehicle file.

@@ -381,3 +381,32 @@ fn asymmetric_vehicle_takes_the_general_path() {
     let c = Remus::prestero().body_acceleration(&nu, &rot, &input, &Environment::CALM);
     assert!((a - c).amax() > 1e-6);
 }
+
+#[test]
+fn vehicles_by_name() {
+    use auv_dynamics::VEHICLE_NAMES;
+    let default = RemusParams::by_name("prestero").unwrap();
+    assert_eq!(default, RemusParams::prestero());
+    assert_eq!(default.yvv, -1310.0);
+    let sym = RemusParams::by_name("prestero-yvv131").unwrap();
+    assert_eq!(sym.yvv, -131.0);
+    assert_eq!(sym.yvv, sym.zww);
+    // Only Y_v|v| (and the informational name) differ from the default.
+    let (a, b) = (default.numeric_fields(), sym.numeric_fields());
+    let differ: Vec<&str> = a
+        .iter()
+        .zip(&b)
+        .filter(|(x, y)| x.1 != y.1)
+        .map(|(x, _)| x.0)
+        .collect();
+    assert_eq!(differ, ["yvv"]);
+    assert_ne!(default.name, sym.name);
+    for (name, _) in VEHICLE_NAMES {
+        assert!(Remus::named(name).is_ok(), "{name}");
+    }
+    let e = Remus::named("remus600").unwrap_err().to_string();
+    assert!(
+        e.contains("remus600") && VEHICLE_NAMES.iter().all(|(n, _)| e.contains(n)),
+        "{e}"
+    );
+}

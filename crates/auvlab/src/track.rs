@@ -13,9 +13,10 @@ use auv_dynamics::Remus;
 use disturbances::Preset;
 use experiments::closed_loop::DEFAULT_STEP;
 use experiments::controllers;
+use experiments::reference::DEFAULT_PREFILTER_TAU;
 use experiments::{
-    Case, ClosedLoopSettings, DEFAULT_TAU_MAX, DisturbanceSampling, RunResult, TraceRecorder,
-    Trajectory,
+    Case, ClosedLoopSettings, DEFAULT_TAU_MAX, DisturbanceSampling, ExperimentError, MpMode,
+    Protocol, RunResult, StartMode, TraceRecorder, Trajectory,
 };
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -58,15 +59,37 @@ pub struct TrackArgs {
     pub case: LoopArgs,
 }
 
+/// The default of `--vehicle`.
+pub(crate) const DEFAULT_VEHICLE: &str = "prestero";
+
 /// The loop's vehicle and settings, shared by `track` and `tune`.
 #[derive(Debug, clap::Args)]
 pub struct LoopArgs {
-    /// Vehicle file (TOML, Prestero's names). Default: the embedded Prestero REMUS 100.
-    #[arg(long, value_name = "FILE.toml")]
-    pub vehicle: Option<PathBuf>,
-    /// Control and integration step (s).
+    /// Vehicle: an embedded one by name (prestero: Prestero's REMUS 100 with his
+    /// Y_v|v| = -1310; prestero-yvv131: the same with the symmetric Y_v|v| = -131) or a
+    /// vehicle file (TOML, Prestero's names; a name wins over a file of the same name: write
+    /// ./NAME for the file).
+    #[arg(long, value_name = "NAME|FILE.toml", default_value = DEFAULT_VEHICLE)]
+    pub vehicle: String,
+    /// Integration step (s); also the control period unless --control-period is given.
     #[arg(long, value_name = "S", default_value_t = DEFAULT_STEP)]
     pub step: f64,
+    /// Control period (s), a positive whole multiple of --step: the controller runs every
+    /// control period and its output is held in between. Default: the step.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub control_period: Option<f64>,
+    /// Time constant (s) of the critically damped prefilter on the reference's steps (case 1:
+    /// the Z step and the attitude set-points); 0 = the paper's literal steps from t = 0.
+    #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_PREFILTER_TAU, allow_negative_numbers = true)]
+    pub prefilter: f64,
+    /// Initial state: origin (the trajectory's rest start; case 1: at the origin, 4 m from
+    /// X_d(0)) or on-reference (eta(0) = eta_d(0), nu(0) = J^-1 eta_d'(0)).
+    #[arg(long, value_name = "MODE", default_value = "origin", value_parser = start_parser())]
+    pub start: StartMode,
+    /// Overshoot Mp in the cost (eq. 58): offset (relative to the initial offset), literal (the
+    /// paper's printed (zeta_d - zeta)/zeta x 100 %), textbook (step-response overshoot).
+    #[arg(long, value_name = "MODE", default_value = "offset", value_parser = mp_parser())]
+    pub mp: MpMode,
     /// Duration (s). Default: the trajectory's (20 s; spiral one lap, 52.36 s).
     #[arg(long, value_name = "T")]
     pub duration: Option<f64>,
@@ -77,6 +100,30 @@ pub struct LoopArgs {
     /// Disturbance sampling within a step.
     #[arg(long, value_enum, default_value_t = SamplingArg::Held)]
     pub sampling: SamplingArg,
+}
+
+use clap::builder::TypedValueParser as _;
+
+fn start_parser() -> impl clap::builder::TypedValueParser<Value = StartMode> {
+    clap::builder::PossibleValuesParser::new(StartMode::NAMES)
+        .map(|s| s.parse::<StartMode>().expect("a possible value"))
+}
+
+fn mp_parser() -> impl clap::builder::TypedValueParser<Value = MpMode> {
+    clap::builder::PossibleValuesParser::new(MpMode::NAMES)
+        .map(|s| s.parse::<MpMode>().expect("a possible value"))
+}
+
+impl LoopArgs {
+    /// The protocol of these arguments.
+    pub(crate) fn protocol(&self) -> Protocol {
+        let mut p = Protocol::default();
+        p.prefilter = self.prefilter;
+        p.start = self.start;
+        p.mp = self.mp;
+        p.control_period = self.control_period;
+        p
+    }
 }
 
 /// The settings recorded in summary.json.
@@ -92,9 +139,15 @@ struct Settings<'a> {
     tau_max: [f64; 6],
     params: Option<serde_json::Value>,
     params_file: Option<String>,
-    vehicle: Option<String>,
+    /// The vehicle's name or file, as given (default `prestero`).
+    vehicle: &'a str,
     sampling: DisturbanceSampling,
     prefilter_tau: f64,
+    start: StartMode,
+    // The Mp mode is the result's `mp_mode` (a settings key `mp` would collide with the
+    // result's total Mp).
+    /// The controller's period (s): the step unless --control-period was given.
+    control_period: f64,
     initial_eta: [f64; 6],
     initial_nu: [f64; 6],
 }
@@ -113,9 +166,48 @@ pub(crate) fn read_table(path: &Path) -> anyhow::Result<toml::Table> {
     toml::from_str(&text).map_err(|e| InputError::from_display(format!("{}: {e}", path.display())))
 }
 
-/// Prepares the closed-loop case (vehicle, reference, settings, disturbance realisation)
-/// of `trajectory` under `disturbances` realised with `seed`; every problem is an input
-/// error naming the flag or field.
+/// The vehicle of `--vehicle`: an embedded one by name, else a vehicle file.
+pub(crate) fn vehicle(arg: &str) -> anyhow::Result<Remus> {
+    let names = || {
+        auv_dynamics::VEHICLE_NAMES
+            .iter()
+            .map(|(n, _)| *n)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if auv_dynamics::VEHICLE_NAMES.iter().any(|(n, _)| *n == arg) {
+        return Remus::named(arg).map_err(InputError::from_display);
+    }
+    let path = Path::new(arg);
+    if !path.is_file() {
+        return Err(InputError::from_display(format!(
+            "--vehicle: {arg:?} is neither a vehicle name (allowed: {}) nor a vehicle file (TOML)",
+            names()
+        )));
+    }
+    auv_dynamics::RemusParams::from_file(path)
+        .and_then(Remus::new)
+        .map_err(|e| InputError::from_display(format!("--vehicle: {e}")))
+}
+
+/// An experiments error as an input error, naming the flag for the protocol's fields.
+fn input_error(e: ExperimentError) -> anyhow::Error {
+    match e {
+        ExperimentError::Invalid { field, value, rule }
+            if field == "prefilter" || field == "control_period" =>
+        {
+            InputError::from_display(format!(
+                "--{}: invalid value {value}: {rule}",
+                field.replace('_', "-")
+            ))
+        }
+        e => InputError::from_display(e),
+    }
+}
+
+/// Prepares the closed-loop case (vehicle, reference, settings, protocol, disturbance
+/// realisation) of `trajectory` under `disturbances` realised with `seed`; every problem is
+/// an input error naming the flag or field.
 pub(crate) fn build_case(
     trajectory: &str,
     disturbances: Option<Preset>,
@@ -123,12 +215,7 @@ pub(crate) fn build_case(
     a: &LoopArgs,
 ) -> anyhow::Result<Case> {
     let trajectory = Trajectory::by_name(trajectory).map_err(InputError::from_display)?;
-    let nominal = match &a.vehicle {
-        None => Remus::prestero(),
-        Some(p) => auv_dynamics::RemusParams::from_file(p)
-            .and_then(Remus::new)
-            .map_err(InputError::from_display)?,
-    };
+    let nominal = vehicle(&a.vehicle)?;
     let tau_max = match a.tau_max.as_deref() {
         None => DEFAULT_TAU_MAX,
         Some(v) if v.len() == 6 => Tau::from_iterator(v.iter().copied()),
@@ -148,8 +235,16 @@ pub(crate) fn build_case(
         SamplingArg::Held => DisturbanceSampling::HeldPerStep,
         SamplingArg::Stage => DisturbanceSampling::PerStage,
     };
-    Case::new(nominal, trajectory, settings, tau_max, disturbances, seed)
-        .map_err(InputError::from_display)
+    Case::with_protocol(
+        nominal,
+        trajectory,
+        settings,
+        tau_max,
+        disturbances,
+        seed,
+        &a.protocol(),
+    )
+    .map_err(input_error)
 }
 
 /// Runs `auvlab track`.
@@ -166,11 +261,7 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
     let (trajectory, settings, tau_max) = (&case.reference, &case.settings, case.tau_max);
     let preset = args.disturbances.unwrap_or(Preset::None);
 
-    let prefilter_tau = match trajectory {
-        Trajectory::Paper(r) => r.prefilter.tau(),
-        Trajectory::Straight(r) => r.prefilter.tau(),
-        Trajectory::Spiral(r) => r.prefilter.tau(),
-    };
+    let prefilter_tau = trajectory.prefilter().tau();
     let summary = Summary {
         settings: Settings {
             controller: &args.controller,
@@ -190,9 +281,11 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
                     })?,
             ),
             params_file: args.params.as_ref().map(|p| p.display().to_string()),
-            vehicle: args.case.vehicle.as_ref().map(|p| p.display().to_string()),
+            vehicle: &args.case.vehicle,
             sampling: settings.sampling,
             prefilter_tau,
+            start: args.case.start,
+            control_period: settings.control_period(),
             initial_eta: std::array::from_fn(|j| settings.initial.eta[j]),
             initial_nu: std::array::from_fn(|j| settings.initial.nu[j]),
         },
@@ -208,7 +301,7 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
 
     let m = &result.metrics;
     say!(
-        "{} on {} (disturbances {}, seed {}): J = {:.4}  [ISE {:.4}, IAE {:.4}, Mp {:.2} %]  {} steps, {:.2} ms",
+        "{} on {} (disturbances {}, seed {}): J = {:.4}  [ISE {:.4}, IAE {:.4}, Mp ({}) {:.2} %]  {} steps, {:.2} ms",
         args.controller,
         args.trajectory,
         preset.name(),
@@ -216,6 +309,7 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
         m.cost,
         m.ise,
         m.iae,
+        m.mp_mode,
         m.mp,
         result.steps,
         result.wall_time_s * 1e3
@@ -228,6 +322,12 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
             .collect::<Vec<_>>()
             .join(", ")
     };
+    say!(
+        "  J before {} s {:.4}, after {:.4}",
+        m.settle_time,
+        m.cost_transient,
+        m.cost_steady
+    );
     say!(
         "  rms error after {} s: {}",
         m.settle_time,

@@ -4,13 +4,14 @@
 //!
 //! The output TOML holds the metadata keys `controller`, `command` (the exact command line)
 //! and `cost` (the closed-loop cost of the written parameters, re-evaluated through the same
-//! path as `auvlab track`, so `track --params FILE` with the same trajectory, disturbances and
-//! seed reports exactly this number), every parameter by name, and the tables `settings`,
+//! path as `auvlab track`, so `track --params FILE` with the same trajectory, disturbances,
+//! seed and loop flags (vehicle, step, duration, limits, sampling, protocol) reports exactly
+//! this number), every parameter by name, and the tables `settings` (those flags' values),
 //! `tuning` and `history` (best-so-far cost per iteration).
 
 use crate::InputError;
 use crate::simulate::write_atomically;
-use crate::track::{LoopArgs, build_case};
+use crate::track::{DEFAULT_VEHICLE, LoopArgs, build_case};
 use anyhow::Context;
 use disturbances::Preset;
 use experiments::controllers::TUNABLE_CONTROLLERS;
@@ -148,15 +149,34 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     };
     // What a checkpoint must match to be resumed.
     let tau: Vec<f64> = case.tau_max.iter().copied().collect();
-    let key = serde_json::json!({
+    let mut key = serde_json::json!({
         "controller": args.controller, "algorithm": algorithm.name(),
         "algorithm_params": algorithm_params, "pop": args.pop, "iters": args.iters,
         "seed": args.seed, "case_seeds": case_seeds, "trajectory": args.trajectory,
         "disturbances": case.preset_name(), "step": case.settings.step,
         "duration": case.settings.duration, "tau_max": tau,
-        "vehicle": args.case.vehicle.as_ref().map(|p| p.display().to_string()),
+        "vehicle": (args.case.vehicle != DEFAULT_VEHICLE).then(|| args.case.vehicle.clone()),
         "sampling": case.settings.sampling, "warm_start": settings.warm_start,
     });
+    // The protocol's options enter the key only when they differ from their defaults, so
+    // that a checkpoint of a default run written before these options existed still
+    // resumes (its key is the same); any other value makes the key differ.
+    let protocol = args.case.protocol();
+    let default = experiments::Protocol::default();
+    let obj = key.as_object_mut().expect("an object");
+    if protocol.prefilter.to_bits() != default.prefilter.to_bits() {
+        obj.insert("prefilter".into(), protocol.prefilter.into());
+    }
+    if protocol.start != default.start {
+        obj.insert("start".into(), protocol.start.name().into());
+    }
+    if protocol.mp != default.mp {
+        obj.insert("mp".into(), protocol.mp.name().into());
+    }
+    let period = case.settings.control_period();
+    if experiments::closed_loop::control_ratio(Some(period), case.settings.step)? > 1 {
+        obj.insert("control_period".into(), period.into());
+    }
     let cp_path = checkpoint_path(&args.out);
     let resume = if args.fresh || !cp_path.exists() {
         None
@@ -299,9 +319,17 @@ fn render(
         "tau_max".into(),
         Value::Array(case.tau_max.iter().map(|&t| Value::Float(t)).collect()),
     );
-    if let Some(v) = &args.case.vehicle {
-        s.insert("vehicle".into(), Value::String(v.display().to_string()));
-    }
+    s.insert("vehicle".into(), Value::String(args.case.vehicle.clone()));
+    s.insert(
+        "prefilter".into(),
+        Value::Float(case.reference.prefilter().tau()),
+    );
+    s.insert("start".into(), Value::String(args.case.start.name().into()));
+    s.insert("mp".into(), Value::String(case.settings.mp.name().into()));
+    s.insert(
+        "control_period".into(),
+        Value::Float(case.settings.control_period()),
+    );
     let mut t = toml::Table::new();
     t.insert(
         "algorithm".into(),

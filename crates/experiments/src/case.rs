@@ -6,7 +6,7 @@
 //! --params` reports for the same trajectory, disturbances and seed.
 
 use crate::closed_loop::{ClosedLoopSettings, Observer, RunResult, run_closed_loop};
-use crate::{ExperimentError, Trajectory, controllers};
+use crate::{ExperimentError, Protocol, Trajectory, controllers};
 use auv_core::{Controller, NoDisturbance, Tau};
 use auv_dynamics::Remus;
 use disturbances::{DisturbanceConfig, DisturbanceSet, Preset};
@@ -21,8 +21,13 @@ pub struct Case {
     pub nominal: Remus,
     /// The reference.
     pub reference: Trajectory,
-    /// Loop settings (step, duration, initial state, sampling).
+    /// Loop settings (step, duration, initial state, sampling, control period, Mp mode).
     pub settings: ClosedLoopSettings,
+    /// The protocol the case was prepared with ([`Case::with_protocol`],
+    /// [`Case::standard_with`], [`Case::standard`]); `None` for [`Case::new`], which takes
+    /// the reference and the settings as given. A record: the runs read the reference and
+    /// the settings, into which the protocol was applied.
+    pub protocol: Option<Protocol>,
     /// Per-axis force limits handed to the controller.
     pub tau_max: Tau,
     /// The disturbance preset; `None` means no disturbance at all and the nominal plant.
@@ -36,9 +41,9 @@ pub struct Case {
 }
 
 impl Case {
-    /// Prepares a case: validates the settings and realises the disturbance preset (when
-    /// given) for `seed` over the run's duration. Without a preset no disturbance acts and
-    /// the plant is the nominal vehicle.
+    /// Prepares a case from a reference and settings taken as given: validates the settings
+    /// and realises the disturbance preset (when given) for `seed` over the run's duration.
+    /// Without a preset no disturbance acts and the plant is the nominal vehicle.
     pub fn new(
         nominal: Remus,
         reference: Trajectory,
@@ -64,6 +69,7 @@ impl Case {
             nominal,
             reference,
             settings,
+            protocol: None,
             tau_max,
             preset,
             seed,
@@ -72,22 +78,53 @@ impl Case {
         })
     }
 
+    /// As [`Case::new`] under `protocol` ([`Protocol::apply`]): the reference takes the
+    /// protocol's prefilter, the settings its start (initial state), Mp mode and control
+    /// period; step, duration, sampling and settling time are kept from `settings`. Errors
+    /// name the offending field (`prefilter`, `control_period`, …).
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_protocol(
+        nominal: Remus,
+        reference: Trajectory,
+        mut settings: ClosedLoopSettings,
+        tau_max: Tau,
+        preset: Option<Preset>,
+        seed: u64,
+        protocol: &Protocol,
+    ) -> Result<Self, ExperimentError> {
+        let reference = protocol.apply(reference, &mut settings)?;
+        let mut case = Self::new(nominal, reference, settings, tau_max, preset, seed)?;
+        case.protocol = Some(*protocol);
+        Ok(case)
+    }
+
     /// The default case of a trajectory: the embedded vehicle, the trajectory's default
-    /// settings and the default force limits.
+    /// settings, the default force limits and the default [`Protocol`].
     pub fn standard(
         trajectory: &str,
         preset: Option<Preset>,
         seed: u64,
     ) -> Result<Self, ExperimentError> {
+        Self::standard_with(trajectory, preset, seed, &Protocol::default())
+    }
+
+    /// As [`Case::standard`] under `protocol`.
+    pub fn standard_with(
+        trajectory: &str,
+        preset: Option<Preset>,
+        seed: u64,
+        protocol: &Protocol,
+    ) -> Result<Self, ExperimentError> {
         let reference = Trajectory::by_name(trajectory)?;
         let settings = ClosedLoopSettings::for_trajectory(&reference);
-        Self::new(
+        Self::with_protocol(
             Remus::prestero(),
             reference,
             settings,
             crate::DEFAULT_TAU_MAX,
             preset,
             seed,
+            protocol,
         )
     }
 
@@ -102,7 +139,7 @@ impl Case {
     }
 
     /// Builds controller `name` with parameter table `params` (None: its defaults) for this
-    /// case (nominal model, step, force limits, seed).
+    /// case (nominal model, control period as its sample time, force limits, seed).
     pub fn controller(
         &self,
         name: &str,
@@ -112,7 +149,7 @@ impl Case {
             name,
             params,
             &self.nominal,
-            self.settings.step,
+            self.settings.control_period(),
             self.tau_max,
             self.seed,
         )

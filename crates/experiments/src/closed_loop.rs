@@ -6,7 +6,9 @@
 //! 2. e_k = η_d(t_k) − η (angles wrapped) into the online [`MetricsAccumulator`]; stop if
 //!    ‖e_pos‖ > 100 m; hand a [`TraceRow`] to the [`Observer`];
 //! 3. (k < N) the controller's output τ_k, held over [t_k, t_k+1] (zero-order hold); a
-//!    non-finite τ stops the run;
+//!    non-finite τ stops the run. With a control period of m steps
+//!    ([`ClosedLoopSettings::control_period`]) the controller is called only when k is a
+//!    multiple of m, and its output is held over the m plant steps in between;
 //! 4. one RK4 step of the [`QuaternionForm`] under the disturbance ([`DisturbanceSampling`]);
 //!    stop if the state is non-finite or |θ| ≥ 85°.
 //!
@@ -17,9 +19,10 @@
 
 use crate::ExperimentError;
 use crate::metrics::{DEFAULT_SETTLE_TIME, Metrics, MetricsAccumulator};
+use crate::protocol::MpMode;
 use auv_core::{
-    ControlInput, Controller, Disturbance, Disturbed, Measurement, Reference, ReferencePoint, Rk4,
-    Tau, VehicleDynamics,
+    ControlInput, ControlOutput, Controller, Disturbance, Disturbed, Measurement, Reference,
+    ReferencePoint, Rk4, Tau, VehicleDynamics,
 };
 use auv_dynamics::forms::{Vec13, sin_pitch};
 use auv_dynamics::kinematics::tracking_error_fast;
@@ -56,7 +59,7 @@ pub enum DisturbanceSampling {
 /// Settings of one closed-loop run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClosedLoopSettings {
-    /// Control and integration step h (s); the controller's period must equal it.
+    /// Integration step h (s), and the control period unless `control_period` is set.
     pub step: f64,
     /// Duration T (s), ≥ h; the run takes ⌊T/h⌋ steps.
     pub duration: f64,
@@ -64,13 +67,50 @@ pub struct ClosedLoopSettings {
     pub initial: VehicleState,
     /// Disturbance sampling within a step.
     pub sampling: DisturbanceSampling,
-    /// Settling time of the RMS and peak errors (s).
+    /// Settling time of the RMS and peak errors (s), and where the cost is split into its
+    /// transient and steady parts.
     pub settle_time: f64,
+    /// The controller's period (s), a positive whole multiple m of `step`: the controller
+    /// runs at every m-th step and its output is held (zero-order hold) over the m plant steps
+    /// in between. `None`: the step (m = 1). The controller's own period must equal it.
+    pub control_period: Option<f64>,
+    /// The overshoot that enters the cost (all three are reported).
+    pub mp: MpMode,
+    /// Final values of the reference's steps from 0 (0: no step in that DOF), the step
+    /// sizes of the textbook Mp ([`crate::Trajectory::step_targets`]).
+    pub step_targets: [f64; 6],
+}
+
+/// The number of plant steps m per control period: 1 for `None`; for `Some(p)`, p / `step`
+/// if that is a positive whole number (to 1e-9 relative), else an error naming
+/// `control_period`.
+pub fn control_ratio(control_period: Option<f64>, step: f64) -> Result<usize, ExperimentError> {
+    let Some(p) = control_period else {
+        return Ok(1);
+    };
+    if !(step.is_finite() && step > 0.0) {
+        return Err(ExperimentError::invalid(
+            "step",
+            step,
+            "must be finite and > 0 (s)",
+        ));
+    }
+    let ratio = p / step;
+    let m = ratio.round();
+    if !(p.is_finite() && m >= 1.0) || (ratio - m).abs() > 1e-9 * m || m > 1e9 {
+        return Err(ExperimentError::invalid(
+            "control_period",
+            p,
+            format!("must be a positive whole multiple of the step ({step} s)"),
+        ));
+    }
+    Ok(m as usize)
 }
 
 impl ClosedLoopSettings {
     /// Defaults for a trajectory: h = 10 ms, T = its duration, its default initial state,
-    /// held disturbance, 5-s settling time.
+    /// held disturbance, 5-s settling time, the controller every step, the offset Mp, its
+    /// step targets.
     pub fn for_trajectory(trajectory: &crate::Trajectory) -> Self {
         Self {
             step: DEFAULT_STEP,
@@ -78,7 +118,15 @@ impl ClosedLoopSettings {
             initial: trajectory.initial_state(),
             sampling: DisturbanceSampling::default(),
             settle_time: DEFAULT_SETTLE_TIME,
+            control_period: None,
+            mp: MpMode::Offset,
+            step_targets: trajectory.step_targets(),
         }
+    }
+
+    /// The controller's period (s): `control_period`, or the step.
+    pub fn control_period(&self) -> f64 {
+        self.control_period.unwrap_or(self.step)
     }
 
     /// Validates and returns the number of steps N.
@@ -106,6 +154,7 @@ impl ClosedLoopSettings {
                 "more than 1e9 steps: use a larger step",
             ));
         }
+        control_ratio(self.control_period, h)?;
         if !self.initial.is_finite() {
             return Err(ExperimentError::invalid(
                 "initial",
@@ -252,8 +301,9 @@ pub fn failure_cost(duration: f64, t_fail: f64) -> f64 {
 
 /// Runs the closed loop (module docs). `plant` is the simulated vehicle (possibly perturbed,
 /// its own input limits apply after the controller's); the controller keeps whatever model
-/// it was built with. Errors are bad settings only (including a controller period ≠ step);
-/// a run that diverges is an `Ok` with `diverged = true`.
+/// it was built with. Errors are bad settings only (including a controller period ≠ the
+/// control period, [`ClosedLoopSettings::control_period`]); a run that diverges is an `Ok`
+/// with `diverged = true`.
 pub fn run_closed_loop<D, C, O>(
     plant: &Remus,
     disturbance: &D,
@@ -270,22 +320,33 @@ where
     let start = std::time::Instant::now();
     let n = settings.steps()?;
     let h = settings.step;
+    let hold = control_ratio(settings.control_period, h)?;
+    let cp = settings.control_period();
     let period = controller.period();
-    if (period - h).abs() > 1e-9 * h || period.is_nan() {
+    if (period - cp).abs() > 1e-9 * cp || period.is_nan() {
         return Err(ExperimentError::invalid(
             "controller period",
             period,
-            format!("must equal the step ({h} s)"),
+            if settings.control_period.is_some() {
+                format!("must equal the control period ({cp} s)")
+            } else {
+                format!("must equal the step ({h} s)")
+            },
         ));
     }
     let rk4 = Rk4::new(h).map_err(|e| ExperimentError::invalid("step", h, e.to_string()))?;
-    let mut acc = MetricsAccumulator::new(h, settings.settle_time)?;
+    let mut acc = MetricsAccumulator::new(h, settings.settle_time)?
+        .with_mp(settings.mp, settings.step_targets);
     let form = QuaternionForm(plant);
     let sin_limit = FAIL_PITCH.sin();
     let mut x: Vec13 = settings.initial.to_quaternion_vector();
     let mut state = settings.initial;
     let mut tau = Tau::zeros();
     let mut saturated = false;
+    let mut held = ControlOutput {
+        input: ControlInput::Generalized(Tau::zeros()),
+        saturated: false,
+    };
     let mut stop: Option<(f64, String)> = None;
     let mut steps = 0;
     for k in 0..=n {
@@ -303,7 +364,7 @@ where
             ));
             break;
         }
-        acc.push_error(&e);
+        acc.push_sample(&e, &state.eta);
         if k == n {
             observer.observe(&TraceRow {
                 t,
@@ -314,16 +375,21 @@ where
             });
             break;
         }
-        let measured = Measurement {
-            eta: state.eta,
-            nu: state.nu,
-        };
-        let evaluated = Evaluated {
-            inner: reference,
-            t,
-            point: r,
-        };
-        let out = controller.control(t, &measured, &evaluated);
+        if k % hold == 0 {
+            let measured = Measurement {
+                eta: state.eta,
+                nu: state.nu,
+            };
+            let evaluated = Evaluated {
+                inner: reference,
+                t,
+                point: r,
+            };
+            held = controller.control(t, &measured, &evaluated);
+        }
+        // Between control instants the controller's output is held; the plant's own limits
+        // (and, for actuator commands, the speed-dependent fin forces) apply at every step.
+        let out = held;
         let applied = plant.control_force(&out.input, state.nu[0]);
         if !applied.iter().all(|v| v.is_finite()) {
             stop = Some((t, "the controller returned a non-finite input".into()));

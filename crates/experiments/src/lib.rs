@@ -10,8 +10,10 @@
 //!   the quaternion form, zero-order hold, failure envelope and penalty (spec §1.7);
 //! * [`ComputedTorque`]: the exact-model yardstick controller;
 //! * [`controllers`]: controllers by name, and their tunable vectors ([`TunableSpace`]);
-//! * [`case`]: a prepared closed-loop case (vehicle, reference, disturbance realisation),
-//!   the one path through which `track` and `tune` evaluate a controller;
+//! * [`protocol`]: the options between the well-posed defaults and the paper's literal case 1
+//!   ([`Protocol`]: step prefilter, start, overshoot definition, control period);
+//! * [`case`]: a prepared closed-loop case (vehicle, reference, disturbance realisation,
+//!   protocol), the one path through which `track` and `tune` evaluate a controller;
 //! * [`tuning`]: closed-loop tuning, a controller's tunable vector as an optimiser's problem
 //!   (ANSIGWO = ANS tuned by IGWO, ANFSGA = ANFS tuned by GA);
 //! * [`compare`]: the paper's controller comparison (Table 2, eq. 64) in its quick form;
@@ -26,6 +28,7 @@ pub mod controllers;
 pub mod ctc;
 mod error;
 pub mod metrics;
+pub mod protocol;
 pub mod reference;
 pub mod replay;
 pub mod tuning;
@@ -39,6 +42,7 @@ pub use controllers::TunableSpace;
 pub use ctc::{ComputedTorque, saturate_direction};
 pub use error::ExperimentError;
 pub use metrics::{Metrics, MetricsAccumulator};
+pub use protocol::{MpMode, Protocol, StartMode};
 pub use reference::{PaperCase1, Prefilter, Spiral, StraightLine, Trajectory};
 pub use replay::{ForceRecord, Replay};
 pub use tuning::{TuneReport, TuneSettings, TuningProblem, tune};

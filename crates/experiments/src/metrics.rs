@@ -9,6 +9,15 @@
 //! J     = Σ_j (ISE_j + IAE_j + Mp_j/4)                                               (eq. 58)
 //! ```
 //!
+//! Mp_j above is the default [`MpMode::Offset`]; [`MpMode::Literal`] (the paper's printed
+//! Mp = (ζ_d − ζ)/ζ · 100 % where |ζ| ≥ [`MP_LITERAL_MIN_OUTPUT`]) and [`MpMode::Textbook`]
+//! (percent overshoot of the reference's steps) are computed alongside (they need the
+//! measured η: [`MetricsAccumulator::push_sample`]) and the chosen one enters J. J is also
+//! split at the settling time t_s: `cost_transient` = the ISE + IAE terms of the trapezoid
+//! intervals that start before t_s, plus every Mp_j/4 (overshoot is a transient property);
+//! `cost_steady` = the ISE + IAE terms of the intervals from t_s on. Their sum is J up to
+//! rounding (the same terms summed in another order).
+//!
 //! Control metrics over the N inputs τ_k held on [t_k, t_k+1) (zero-order hold):
 //! effort_j = ∫|τ_j| dt = Σ_k h|τ_j,k| (exact for the held input; N or N·m times s),
 //! chattering_j = Σ_k |τ_j,k+1 − τ_j,k| (total variation, N or N·m; spec §6.2's TV_j is this
@@ -17,8 +26,10 @@
 //! peak_j = max over t_k ≥ t_s of |e_j,k|.
 
 use crate::ExperimentError;
-use auv_core::{Eta, Tau};
+use crate::protocol::MpMode;
+use auv_core::{Eta, Tau, wrap_angle};
 use serde::Serialize;
+use std::f64::consts::PI;
 
 /// |e_j(0)| below which a DOF counts as starting on its reference: Mp_j = 0 (spec §1.9).
 pub const MP_EPSILON: f64 = 1e-3;
@@ -26,11 +37,23 @@ pub const MP_EPSILON: f64 = 1e-3;
 /// Default settling time (s) before the RMS and peak errors are taken (spec §6.2).
 pub const DEFAULT_SETTLE_TIME: f64 = 5.0;
 
+/// |ζ_j| (m for x, y, z; rad for φ, θ, ψ) below which the paper's literal
+/// Mp = (ζ_d − ζ)/ζ · 100 % is not evaluated ([`MpMode::Literal`]): the ratio is undefined at
+/// ζ = 0 and meaningless near it. 0.1 m / 0.1 rad (5.7°) is a tenth of case 1's depth step
+/// and about a seventh of its smallest attitude set-point (π/4 rad).
+pub const MP_LITERAL_MIN_OUTPUT: f64 = 0.1;
+
 /// The metrics of one run (per DOF in the order x, y, z, φ, θ, ψ; forces X, Y, Z, K, M, N).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
-    /// J of eq. (58): Σ_j (ISE_j + IAE_j + Mp_j/4).
+    /// J of eq. (58): Σ_j (ISE_j + IAE_j + Mp_j/4), Mp of the chosen [`MpMode`].
     pub cost: f64,
+    /// The part of J before the settling time: ISE + IAE of the trapezoid intervals that
+    /// start before it, plus Σ_j Mp_j/4.
+    pub cost_transient: f64,
+    /// The part of J from the settling time on: ISE + IAE of the remaining intervals.
+    /// `cost_transient + cost_steady` = J up to rounding.
+    pub cost_steady: f64,
     /// Σ_j ISE_j.
     pub ise: f64,
     /// Σ_j IAE_j.
@@ -45,8 +68,16 @@ pub struct Metrics {
     pub ise_dof: [f64; 6],
     /// IAE_j (m·s or rad·s).
     pub iae_dof: [f64; 6],
-    /// Mp_j (percent of the initial offset).
+    /// Mp_j of the chosen mode (percent), the one in J.
     pub mp_dof: [f64; 6],
+    /// Which Mp is in J and in `mp`, `mp_dof`.
+    pub mp_mode: MpMode,
+    /// Mp_j of [`MpMode::Offset`] (percent of the initial offset).
+    pub mp_offset_dof: [f64; 6],
+    /// Mp_j of [`MpMode::Literal`] (0 if only [`MetricsAccumulator::push_error`] was used).
+    pub mp_literal_dof: [f64; 6],
+    /// Mp_j of [`MpMode::Textbook`] (0 if only [`MetricsAccumulator::push_error`] was used).
+    pub mp_textbook_dof: [f64; 6],
     /// ∫|τ_j| dt.
     pub effort_dof: [f64; 6],
     /// Total variation Σ_k |τ_j,k+1 − τ_j,k|.
@@ -67,9 +98,10 @@ pub struct Metrics {
     pub control_steps: usize,
 }
 
-/// Online accumulator of [`Metrics`]: push each error sample with [`push_error`] and each
-/// applied input with [`push_control`].
+/// Online accumulator of [`Metrics`]: push each sample with [`push_sample`] (error and
+/// measured η) or [`push_error`] (error only) and each applied input with [`push_control`].
 ///
+/// [`push_sample`]: MetricsAccumulator::push_sample
 /// [`push_error`]: MetricsAccumulator::push_error
 /// [`push_control`]: MetricsAccumulator::push_control
 #[derive(Debug, Clone, PartialEq)]
@@ -81,8 +113,20 @@ pub struct MetricsAccumulator {
     prev: Eta,
     ise: Eta,
     iae: Eta,
+    /// ISE_j + IAE_j of the intervals that start before the settling time / from it on.
+    track_transient: Eta,
+    track_steady: Eta,
+    /// Whether the previous sample was in the settled window.
+    prev_settled: bool,
     /// max_k(−sgn(e_j,0) e_j,k).
     crossing: Eta,
+    mp_mode: MpMode,
+    /// Final values of the reference's steps (0: no step), for the textbook Mp.
+    step_targets: [f64; 6],
+    /// max(0, max_k e_j,k/|ζ_j,k|) over |ζ_j,k| ≥ MP_LITERAL_MIN_OUTPUT.
+    literal: Eta,
+    /// max(0, max_k (ζ_j,k − F_j)·sgn(F_j)).
+    beyond: Eta,
     settled_sq: Eta,
     settled_n: usize,
     peak: Eta,
@@ -121,7 +165,14 @@ impl MetricsAccumulator {
             prev: z,
             ise: z,
             iae: z,
+            track_transient: z,
+            track_steady: z,
+            prev_settled: false,
             crossing: z,
+            mp_mode: MpMode::Offset,
+            step_targets: [0.0; 6],
+            literal: z,
+            beyond: z,
             settled_sq: z,
             settled_n: 0,
             peak: z,
@@ -134,29 +185,47 @@ impl MetricsAccumulator {
         })
     }
 
+    /// The same accumulator with `mode`'s Mp in the cost, and `step_targets` the final values
+    /// F_j of the reference's steps from 0 (0 where a DOF has no step) for the textbook Mp.
+    pub fn with_mp(mut self, mode: MpMode, step_targets: [f64; 6]) -> Self {
+        self.mp_mode = mode;
+        self.step_targets = step_targets;
+        self
+    }
+
     /// The tracking error e_k at t_k = k·h (k = the number of samples pushed so far), angles
-    /// already wrapped (use [`auv_core::tracking_error`]).
+    /// already wrapped (use [`auv_core::tracking_error`]), without the measured state: the
+    /// literal and textbook Mp stay 0 (use [`MetricsAccumulator::push_sample`] for them).
     #[inline]
     pub fn push_error(&mut self, e: &Eta) {
         let k = self.samples;
+        // Half a step of tolerance so that t_s = 5 s on a 0.01-s grid includes t = 5 s.
+        let settled = k as f64 * self.step >= self.settle_time - 0.5 * self.step;
         if k == 0 {
             self.e0 = *e;
         } else {
             let hh = 0.5 * self.step;
+            let part = if self.prev_settled {
+                &mut self.track_steady
+            } else {
+                &mut self.track_transient
+            };
             for j in 0..6 {
                 let (a, b) = (self.prev[j], e[j]);
-                self.ise[j] += hh * (a * a + b * b);
-                self.iae[j] += hh * (a.abs() + b.abs());
+                let (sq, ab) = (hh * (a * a + b * b), hh * (a.abs() + b.abs()));
+                self.ise[j] += sq;
+                self.iae[j] += ab;
+                part[j] += sq + ab;
             }
         }
+        self.prev_settled = settled;
         for j in 0..6 {
             let s = -self.e0[j].signum() * e[j];
             if s > self.crossing[j] {
                 self.crossing[j] = s;
             }
         }
-        // Half a step of tolerance so that t_s = 5 s on a 0.01-s grid includes t = 5 s.
-        if k as f64 * self.step >= self.settle_time - 0.5 * self.step {
+        if settled {
             self.settled_n += 1;
             for j in 0..6 {
                 self.settled_sq[j] += e[j] * e[j];
@@ -165,6 +234,33 @@ impl MetricsAccumulator {
         }
         self.prev = *e;
         self.samples += 1;
+    }
+
+    /// As [`MetricsAccumulator::push_error`], with the measured η_k (φ, ψ unwrapped) for the
+    /// literal and textbook Mp.
+    #[inline]
+    pub fn push_sample(&mut self, e: &Eta, eta: &Eta) {
+        self.push_error(e);
+        for j in 0..6 {
+            let z = eta[j].abs();
+            // e/z > max, without a division per sample (z > 0 here).
+            if z >= MP_LITERAL_MIN_OUTPUT && e[j] > self.literal[j] * z {
+                self.literal[j] = e[j] / z;
+            }
+            let f = self.step_targets[j];
+            if f != 0.0 {
+                let d = eta[j] - f;
+                let d = if j >= 3 && d.abs() > PI {
+                    wrap_angle(d)
+                } else {
+                    d
+                };
+                let over = d * f.signum();
+                if over > self.beyond[j] {
+                    self.beyond[j] = over;
+                }
+            }
+        }
     }
 
     /// The input τ_k applied over [t_k, t_k+1), and whether the controller saturated it.
@@ -186,7 +282,7 @@ impl MetricsAccumulator {
     /// The metrics of the samples pushed so far.
     pub fn finish(&self) -> Metrics {
         let arr = |v: &Eta| -> [f64; 6] { std::array::from_fn(|j| v[j]) };
-        let mp: [f64; 6] = std::array::from_fn(|j| {
+        let offset: [f64; 6] = std::array::from_fn(|j| {
             let e0 = self.e0[j].abs();
             if e0 < MP_EPSILON {
                 0.0
@@ -194,9 +290,24 @@ impl MetricsAccumulator {
                 100.0 * self.crossing[j].max(0.0) / e0
             }
         });
+        let literal: [f64; 6] = std::array::from_fn(|j| 100.0 * self.literal[j]);
+        let textbook: [f64; 6] = std::array::from_fn(|j| {
+            let f = self.step_targets[j];
+            if f == 0.0 {
+                0.0
+            } else {
+                100.0 * self.beyond[j] / f.abs()
+            }
+        });
+        let mp = match self.mp_mode {
+            MpMode::Offset => offset,
+            MpMode::Literal => literal,
+            MpMode::Textbook => textbook,
+        };
         let ise = arr(&self.ise);
         let iae = arr(&self.iae);
         let cost = (0..6).map(|j| ise[j] + iae[j] + mp[j] / 4.0).sum();
+        let mp_quarter: f64 = mp.iter().map(|m| m / 4.0).sum();
         let n = self.settled_n.max(1) as f64;
         let rms = std::array::from_fn(|j| {
             if self.settled_n == 0 {
@@ -207,6 +318,8 @@ impl MetricsAccumulator {
         });
         Metrics {
             cost,
+            cost_transient: self.track_transient.sum() + mp_quarter,
+            cost_steady: self.track_steady.sum(),
             ise: ise.iter().sum(),
             iae: iae.iter().sum(),
             mp: mp.iter().sum(),
@@ -215,6 +328,10 @@ impl MetricsAccumulator {
             ise_dof: ise,
             iae_dof: iae,
             mp_dof: mp,
+            mp_mode: self.mp_mode,
+            mp_offset_dof: offset,
+            mp_literal_dof: literal,
+            mp_textbook_dof: textbook,
             effort_dof: arr(&self.effort),
             chattering_dof: arr(&self.chattering),
             tau_peak: arr(&self.tau_peak),
@@ -346,6 +463,101 @@ mod tests {
             }
             proptest::prop_assert!((r.cost - (r.ise + r.iae)).abs() < 1e-9 * (1.0 + r.cost));
         }
+    }
+
+    #[test]
+    fn literal_and_textbook_overshoot() {
+        // Step of 1 in z (DOF 2) with exactly 20 % overshoot, ζ = y(t), e = 1 − y.
+        let ln = 0.2f64.ln();
+        let zeta = -ln / (std::f64::consts::PI.powi(2) + ln * ln).sqrt();
+        let (wn, h) = (2.0, 1e-3);
+        let wd = wn * (1.0 - zeta * zeta).sqrt();
+        let phi = (1.0 - zeta * zeta).sqrt().atan2(zeta);
+        let y = |t: f64| {
+            1.0 - (-zeta * wn * t).exp() * (wd * t + phi).sin() / (1.0 - zeta * zeta).sqrt()
+        };
+        let mut targets = [0.0; 6];
+        targets[2] = 1.0;
+        for mode in [MpMode::Offset, MpMode::Literal, MpMode::Textbook] {
+            let mut m = MetricsAccumulator::new(h, DEFAULT_SETTLE_TIME)
+                .unwrap()
+                .with_mp(mode, targets);
+            let mut lit: f64 = 0.0;
+            for k in 0..=10_000 {
+                let z = y(k as f64 * h);
+                let (mut e, mut eta) = (Eta::zeros(), Eta::zeros());
+                (e[2], eta[2]) = (1.0 - z, z);
+                if z.abs() >= MP_LITERAL_MIN_OUTPUT {
+                    lit = lit.max(100.0 * (1.0 - z) / z.abs());
+                }
+                m.push_sample(&e, &eta);
+            }
+            let r = m.finish();
+            assert!((r.mp_textbook_dof[2] - 20.0).abs() < 1e-3, "{r:?}");
+            assert!((r.mp_offset_dof[2] - 20.0).abs() < 1e-3);
+            assert!((r.mp_literal_dof[2] - lit).abs() < 1e-12 * lit, "{lit}");
+            // The first sample above 0.1 m is about 900 % behind its reference.
+            assert!(lit > 500.0, "{lit}");
+            assert_eq!(r.mp_textbook_dof[0], 0.0);
+            let chosen = match mode {
+                MpMode::Offset => r.mp_offset_dof,
+                MpMode::Literal => r.mp_literal_dof,
+                MpMode::Textbook => r.mp_textbook_dof,
+            };
+            assert_eq!(r.mp_dof, chosen);
+            assert_eq!(r.mp_mode, mode);
+            assert!((r.cost_transient + r.cost_steady - r.cost).abs() < 1e-12 * r.cost);
+        }
+        // Negative steps count excursions below the target; angles are wrapped.
+        let mut targets = [0.0; 6];
+        targets[5] = -1.0;
+        let mut m = MetricsAccumulator::new(0.1, 0.0)
+            .unwrap()
+            .with_mp(MpMode::Textbook, targets);
+        for z in [0.0, -0.5, -1.25, -1.0, -1.0 + std::f64::consts::TAU] {
+            let mut eta = Eta::zeros();
+            eta[5] = z;
+            m.push_sample(&Eta::zeros(), &eta);
+        }
+        assert!((m.finish().mp_textbook_dof[5] - 25.0).abs() < 1e-12);
+        // Only |ζ| ≥ 0.1 counts for the literal Mp, and it is never negative.
+        let mut m = MetricsAccumulator::new(0.1, 0.0).unwrap();
+        for (e, z) in [(5.0, 0.05), (0.1, 0.5), (-0.3, 0.6)] {
+            let (mut ev, mut eta) = (Eta::zeros(), Eta::zeros());
+            (ev[0], eta[0]) = (e, z);
+            (ev[1], eta[1]) = (-e, z);
+            m.push_sample(&ev, &eta);
+        }
+        let r = m.finish();
+        assert!((r.mp_literal_dof[0] - 20.0).abs() < 1e-12, "{r:?}");
+        assert!((r.mp_literal_dof[1] - 50.0).abs() < 1e-12, "{r:?}");
+    }
+
+    #[test]
+    fn the_cost_splits_at_the_settling_time() {
+        // A constant error: ISE + IAE accrue at (e² + |e|) per second.
+        let e = 0.5;
+        let m = run(0.01, 20.0, |_| e);
+        let rate = e * e + e;
+        assert!(
+            (m.cost_transient - 5.0 * rate).abs() < 1e-9,
+            "{}",
+            m.cost_transient
+        );
+        assert!(
+            (m.cost_steady - 15.0 * rate).abs() < 1e-9,
+            "{}",
+            m.cost_steady
+        );
+        assert!((m.cost_transient + m.cost_steady - m.cost).abs() < 1e-12 * m.cost);
+        // The existing totals are untouched by the split.
+        assert!((m.ise + m.iae - m.cost).abs() < 1e-12 * m.cost);
+        // Overshoot goes to the transient part.
+        let m = run(0.01, 10.0, |t| if t < 1.0 { 1.0 } else { -0.5 });
+        assert!((m.mp_dof[0] - 50.0).abs() < 1e-12);
+        let steady = 5.0 * (0.25 + 0.5);
+        assert!((m.cost_steady - steady).abs() < 1e-9, "{}", m.cost_steady);
+        assert!((m.cost_transient + m.cost_steady - m.cost).abs() < 1e-12 * m.cost);
     }
 
     #[test]

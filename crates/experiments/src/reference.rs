@@ -386,6 +386,39 @@ impl Trajectory {
         }
     }
 
+    /// The step prefilter of this trajectory.
+    pub fn prefilter(&self) -> Prefilter {
+        match self {
+            Self::Paper(r) => r.prefilter,
+            Self::Straight(r) => r.prefilter,
+            Self::Spiral(r) => r.prefilter,
+        }
+    }
+
+    /// The same trajectory with another step prefilter.
+    pub fn with_prefilter(self, prefilter: Prefilter) -> Self {
+        match self {
+            Self::Paper(_) => Self::Paper(PaperCase1::new(prefilter)),
+            Self::Straight(r) => Self::Straight(StraightLine { prefilter, ..r }),
+            Self::Spiral(r) => Self::Spiral(Spiral { prefilter, ..r }),
+        }
+    }
+
+    /// The final values F_j of the DOFs whose reference is a (prefiltered) step from 0, 0 for
+    /// the others (the textbook overshoot's step sizes): `paper` z = 1 m and (φ, θ, ψ) =
+    /// (π/3, π/4, π/3.5); `straight` z = its depth and ψ = its course; `spiral` z = its
+    /// depth (its heading is the path tangent, not a step).
+    pub fn step_targets(&self) -> [f64; 6] {
+        match self {
+            Self::Paper(_) => {
+                let [a, b, c] = PaperCase1::ATTITUDE;
+                [0.0, 0.0, PaperCase1::DEPTH, a, b, c]
+            }
+            Self::Straight(r) => [0.0, 0.0, r.depth, 0.0, 0.0, r.course],
+            Self::Spiral(r) => [0.0, 0.0, r.depth, 0.0, 0.0, 0.0],
+        }
+    }
+
     fn inner(&self) -> &dyn Reference {
         match self {
             Self::Paper(r) => r,
@@ -483,6 +516,32 @@ mod tests {
         let literal = PaperCase1::new(Prefilter::new(0.0).unwrap()).at(0.0);
         assert_eq!(literal.eta[2], 1.0);
         assert_eq!(literal.eta_dot[2], 0.0);
+    }
+
+    #[test]
+    fn literal_steps_have_the_papers_values_from_t_0() {
+        let r = Trajectory::by_name_with("paper", Prefilter::new(0.0).unwrap()).unwrap();
+        let p = r.at(0.0);
+        assert_eq!(
+            p.eta,
+            Eta::new(4.0, 0.0, 1.0, FRAC_PI_3, FRAC_PI_4, PI / 3.5)
+        );
+        assert_eq!(p.eta_ddot.fixed_rows::<4>(2).norm(), 0.0);
+        assert_eq!(r.at(7.3).eta.fixed_rows::<4>(2), p.eta.fixed_rows::<4>(2));
+        assert_eq!(r.prefilter().tau(), 0.0);
+        // with_prefilter changes the filter and nothing else.
+        let d = Trajectory::by_name("paper").unwrap();
+        assert_eq!(d.with_prefilter(Prefilter::new(0.0).unwrap()), r);
+        assert_eq!(r.with_prefilter(Prefilter::default()), d);
+        for name in TRAJECTORY_NAMES {
+            let t = Trajectory::by_name(name).unwrap();
+            let late = t.at(40.0).eta;
+            for (j, &f) in t.step_targets().iter().enumerate() {
+                if f != 0.0 {
+                    assert!((late[j] - f).abs() < 1e-9, "{name} dof {j}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! a controller or the closed loop moves the cost, regenerate the file with its `command`.
 
 use disturbances::Preset;
-use experiments::Case;
+use experiments::{Case, Protocol};
 
 fn check(controller: &str, text: &str) {
     let t: toml::Table = toml::from_str(text).unwrap();
@@ -21,10 +21,30 @@ fn check(controller: &str, text: &str) {
             .collect(),
         None => vec![s["seed"].as_integer().unwrap() as u64],
     };
+    // The protocol recorded by `auvlab tune` (files written before it existed have none:
+    // the defaults); the vehicle is the embedded default.
+    let mut protocol = Protocol::default();
+    if let Some(v) = s.get("prefilter") {
+        protocol.prefilter = v.as_float().unwrap();
+    }
+    if let Some(v) = s.get("start") {
+        protocol.start = v.as_str().unwrap().parse().unwrap();
+    }
+    if let Some(v) = s.get("mp") {
+        protocol.mp = v.as_str().unwrap().parse().unwrap();
+    }
+    if let Some(v) = s.get("control_period") {
+        protocol.control_period = Some(v.as_float().unwrap());
+    }
+    assert!(
+        s.get("vehicle")
+            .is_none_or(|v| v.as_str() == Some("prestero"))
+    );
     let recorded = t["cost"].as_float().unwrap();
     let mut sum = 0.0;
     for &seed in &seeds {
-        let case = Case::standard(s["trajectory"].as_str().unwrap(), preset, seed).unwrap();
+        let trajectory = s["trajectory"].as_str().unwrap();
+        let case = Case::standard_with(trajectory, preset, seed, &protocol).unwrap();
         assert_eq!(case.settings.duration, s["duration"].as_float().unwrap());
         // The defaults (None) are the embedded file itself.
         let now = case.evaluate(controller, None).unwrap();

@@ -23,10 +23,10 @@
 //!
 //! # Control rate and hold
 //!
-//! The closed loop (`experiments::run_closed_loop`) calls every controller once per
-//! simulation step (0.01 s by default) and requires `period()` to equal that step. The MPC
-//! plans at its own, slower rate 1/T_s (10 Hz by default): it reports `period()` = the
-//! closed-loop step it was built with, re-plans at the first call and then whenever
+//! The closed loop (`experiments::run_closed_loop`) calls every controller once per control
+//! period (the simulation step, 0.01 s by default, unless a whole multiple of it is set) and
+//! requires `period()` to equal that period. The MPC plans at its own, slower rate 1/T_s
+//! (10 Hz by default): it reports `period()` = the closed-loop period it was built with, re-plans at the first call and then whenever
 //! t ≥ t_last + T_s − step/2, and between instants returns the held output unchanged
 //! (zero-order hold at T_s). T_s must be an integer multiple of the step.
 //!
