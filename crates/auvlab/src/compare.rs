@@ -6,12 +6,11 @@
 
 use crate::InputError;
 use crate::simulate::fmt_f64;
-use crate::track::{LoopArgs, SamplingArg, read_table};
+use crate::track::{LoopArgs, read_table};
 use anyhow::Context;
 use disturbances::Preset;
 use experiments::compare::{PAPER_CONTROLLERS, compare};
 use experiments::study::output::{OutputFile, check_writable, write_set};
-use experiments::{CaseSpec, DisturbanceSampling};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -46,40 +45,6 @@ pub struct CompareArgs {
     /// Vehicle, step, duration, force limits and sampling of the loop.
     #[command(flatten)]
     pub case: LoopArgs,
-}
-
-/// The case of `trajectory` under `disturbances` with the loop flags, as data.
-pub(crate) fn case_spec(
-    trajectory: &str,
-    disturbances: Option<Preset>,
-    a: &LoopArgs,
-) -> anyhow::Result<CaseSpec> {
-    let tau_max = match a.tau_max.as_deref() {
-        None => None,
-        Some(v) if v.len() == 6 => {
-            CaseSpec::limits_from(&auv_core::Tau::from_iterator(v.iter().copied()))
-        }
-        Some(v) => {
-            return Err(InputError::from_display(format!(
-                "--tau-max needs 6 comma-separated values X,Y,Z,K,M,N, got {}",
-                v.len()
-            )));
-        }
-    };
-    let spec = CaseSpec {
-        trajectory: trajectory.to_string(),
-        disturbances,
-        step: a.step,
-        duration: a.duration,
-        tau_max,
-        vehicle: a.vehicle.as_ref().map(|p| p.display().to_string()),
-        sampling: match a.sampling {
-            SamplingArg::Held => DisturbanceSampling::HeldPerStep,
-            SamplingArg::Stage => DisturbanceSampling::PerStage,
-        },
-    };
-    spec.build(0).map_err(InputError::from_display)?;
-    Ok(spec)
 }
 
 /// `--params NAME=FILE` flags as parameter tables by controller.
@@ -141,7 +106,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| PAPER_CONTROLLERS.map(String::from).to_vec());
     let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    let spec = case_spec(&args.trajectory, Some(args.disturbances), &args.case)?;
+    let spec = args.case.spec(&args.trajectory, Some(args.disturbances))?;
     let params = read_params(&args.params, &names)?;
     check_writable(&args.out).map_err(InputError::from_display)?;
     let pool = {

@@ -15,8 +15,8 @@ use experiments::closed_loop::DEFAULT_STEP;
 use experiments::controllers;
 use experiments::reference::DEFAULT_PREFILTER_TAU;
 use experiments::{
-    Case, ClosedLoopSettings, DEFAULT_TAU_MAX, DisturbanceSampling, ExperimentError, MpMode,
-    Protocol, RunResult, StartMode, TraceRecorder, Trajectory,
+    Case, CaseSpec, DisturbanceSampling, ExperimentError, MpMode, Protocol, RunResult, StartMode,
+    TraceRecorder, Trajectory,
 };
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -205,6 +205,46 @@ fn input_error(e: ExperimentError) -> anyhow::Error {
     }
 }
 
+impl LoopArgs {
+    /// The case of `trajectory` under `disturbances` with these flags, as data (checked:
+    /// every problem is an input error naming the flag).
+    pub(crate) fn spec(
+        &self,
+        trajectory: &str,
+        disturbances: Option<Preset>,
+    ) -> anyhow::Result<CaseSpec> {
+        Trajectory::by_name(trajectory).map_err(InputError::from_display)?;
+        vehicle(&self.vehicle)?;
+        let tau_max = match self.tau_max.as_deref() {
+            None => None,
+            Some(v) if v.len() == 6 => {
+                CaseSpec::limits_from(&Tau::from_iterator(v.iter().copied()))
+            }
+            Some(v) => {
+                return Err(InputError::from_display(format!(
+                    "--tau-max needs 6 comma-separated values X,Y,Z,K,M,N, got {}",
+                    v.len()
+                )));
+            }
+        };
+        let spec = CaseSpec {
+            trajectory: trajectory.to_string(),
+            disturbances,
+            step: self.step,
+            duration: self.duration,
+            tau_max,
+            vehicle: (self.vehicle != DEFAULT_VEHICLE).then(|| self.vehicle.clone()),
+            sampling: match self.sampling {
+                SamplingArg::Held => DisturbanceSampling::HeldPerStep,
+                SamplingArg::Stage => DisturbanceSampling::PerStage,
+            },
+            protocol: self.protocol(),
+        };
+        self.protocol().validate(self.step).map_err(input_error)?;
+        Ok(spec)
+    }
+}
+
 /// Prepares the closed-loop case (vehicle, reference, settings, protocol, disturbance
 /// realisation) of `trajectory` under `disturbances` realised with `seed`; every problem is
 /// an input error naming the flag or field.
@@ -214,37 +254,9 @@ pub(crate) fn build_case(
     seed: u64,
     a: &LoopArgs,
 ) -> anyhow::Result<Case> {
-    let trajectory = Trajectory::by_name(trajectory).map_err(InputError::from_display)?;
-    let nominal = vehicle(&a.vehicle)?;
-    let tau_max = match a.tau_max.as_deref() {
-        None => DEFAULT_TAU_MAX,
-        Some(v) if v.len() == 6 => Tau::from_iterator(v.iter().copied()),
-        Some(v) => {
-            return Err(InputError::from_display(format!(
-                "--tau-max needs 6 comma-separated values X,Y,Z,K,M,N, got {}",
-                v.len()
-            )));
-        }
-    };
-    let mut settings = ClosedLoopSettings::for_trajectory(&trajectory);
-    settings.step = a.step;
-    if let Some(d) = a.duration {
-        settings.duration = d;
-    }
-    settings.sampling = match a.sampling {
-        SamplingArg::Held => DisturbanceSampling::HeldPerStep,
-        SamplingArg::Stage => DisturbanceSampling::PerStage,
-    };
-    Case::with_protocol(
-        nominal,
-        trajectory,
-        settings,
-        tau_max,
-        disturbances,
-        seed,
-        &a.protocol(),
-    )
-    .map_err(input_error)
+    a.spec(trajectory, disturbances)?
+        .build(seed)
+        .map_err(input_error)
 }
 
 /// Runs `auvlab track`.

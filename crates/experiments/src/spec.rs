@@ -2,6 +2,7 @@
 //! [`Case`] from for any seed, and the `auvlab` flags that build the same case.
 
 use crate::closed_loop::{ClosedLoopSettings, DisturbanceSampling};
+use crate::protocol::Protocol;
 use crate::{Case, ExperimentError, Trajectory};
 use auv_core::Tau;
 use auv_dynamics::{Remus, RemusParams};
@@ -21,10 +22,14 @@ pub struct CaseSpec {
     pub duration: Option<f64>,
     /// Per-axis force limits; `None`: [`crate::DEFAULT_TAU_MAX`]; a `None` axis is unlimited.
     pub tau_max: Option<[Option<f64>; 6]>,
-    /// A vehicle file; `None`: the embedded Prestero REMUS 100.
+    /// An embedded vehicle by name ([`auv_dynamics::VEHICLE_NAMES`]) or a vehicle file;
+    /// `None`: the embedded Prestero REMUS 100 (`prestero`).
     pub vehicle: Option<String>,
     /// Disturbance sampling within a step.
     pub sampling: DisturbanceSampling,
+    /// Prefilter, start, Mp definition and control period ([`Protocol`]).
+    #[serde(default)]
+    pub protocol: Protocol,
 }
 
 impl CaseSpec {
@@ -39,6 +44,7 @@ impl CaseSpec {
             tau_max: None,
             vehicle: None,
             sampling: DisturbanceSampling::default(),
+            protocol: Protocol::default(),
         }
     }
 
@@ -62,10 +68,14 @@ impl CaseSpec {
             .then(|| std::array::from_fn(|j| tau[j].is_finite().then_some(tau[j])))
     }
 
-    /// The nominal vehicle.
+    /// The nominal vehicle: by name when `vehicle` is one of [`auv_dynamics::VEHICLE_NAMES`],
+    /// else read from that file.
     pub fn vehicle(&self) -> Result<Remus, ExperimentError> {
-        match &self.vehicle {
+        match self.vehicle.as_deref() {
             None => Ok(Remus::prestero()),
+            Some(n) if auv_dynamics::VEHICLE_NAMES.iter().any(|(v, _)| *v == n) => {
+                Ok(Remus::named(n)?)
+            }
             Some(p) => Ok(Remus::new(RemusParams::from_file(std::path::Path::new(
                 p,
             ))?)?),
@@ -86,13 +96,14 @@ impl CaseSpec {
             settings.duration = d;
         }
         settings.sampling = self.sampling;
-        Case::new(
+        Case::with_protocol(
             nominal.clone(),
             reference,
             settings,
             self.tau_max(),
             self.disturbances,
             seed,
+            &self.protocol,
         )
     }
 
@@ -121,6 +132,19 @@ impl CaseSpec {
         }
         if self.sampling == DisturbanceSampling::PerStage {
             f.extend(["--sampling".into(), "stage".into()]);
+        }
+        let (p, d) = (&self.protocol, Protocol::default());
+        if p.prefilter != d.prefilter {
+            f.extend(["--prefilter".into(), p.prefilter.to_string()]);
+        }
+        if p.start != d.start {
+            f.extend(["--start".into(), p.start.name().into()]);
+        }
+        if p.mp != d.mp {
+            f.extend(["--mp".into(), p.mp.name().into()]);
+        }
+        if let Some(c) = p.control_period {
+            f.extend(["--control-period".into(), c.to_string()]);
         }
         f
     }

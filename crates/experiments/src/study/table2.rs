@@ -94,7 +94,7 @@ impl Table2Record {
         let m = &r.metrics;
         let cost_dof: [f64; 6] =
             std::array::from_fn(|j| m.ise_dof[j] + m.iae_dof[j] + 0.25 * m.mp_dof[j]);
-        let (cost_transient, cost_steady) = (f64::NAN, f64::NAN); // MERGE-PROTOCOL
+        let (cost_transient, cost_steady) = (m.cost_transient, m.cost_steady);
         Self {
             controller: controller.to_string(),
             sample,
