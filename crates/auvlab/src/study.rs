@@ -6,6 +6,7 @@ use crate::InputError;
 use anyhow::Context;
 use disturbances::Preset;
 use experiments::CaseSpec;
+use experiments::study::sensitivity::{Retune, RobustnessStudy, SensitivityStudy, Sweeps};
 use experiments::study::table2::{PAPER_CONTROLLERS, PAPER_SAMPLES, Table2Study};
 use experiments::study::tracking::TrackingStudy;
 use experiments::study::tuning::{
@@ -30,8 +31,9 @@ const QUICK_ITERS: usize = 20;
 #[derive(Debug, clap::Args)]
 pub struct StudyArgs {
     /// The study: population (Fig. 3), convergence (Table 1, Fig. 4), tracking (Figs. 5-8),
-    /// table2 (Table 2, Fig. 9, eq. 64), tuning-variance (the shipped defaults' tuning
-    /// repeated with K optimiser seeds).
+    /// table2 (Table 2, Fig. 9, eq. 64), sensitivity (one protocol choice at a time),
+    /// robustness (current, wave and model-error sweeps), tuning-variance (the shipped
+    /// defaults' tuning repeated with K optimiser seeds).
     #[arg(value_name = "NAME")]
     pub name: String,
     /// Real, smaller budgets (population/convergence: 3 runs of 20 iterations; table2: 8
@@ -78,15 +80,62 @@ pub struct StudyArgs {
     /// convergence: a population study folder whose runs are reused instead of simulated.
     #[arg(long, value_name = "DIR")]
     pub from: Option<PathBuf>,
-    /// tracking/table2: controllers, comma-separated (default: ans, anfsga, qpso-mpc, anfsmc).
+    /// tracking/table2/sensitivity/robustness: controllers, comma-separated (default: ans,
+    /// anfsga, qpso-mpc, anfsmc).
     #[arg(long, value_name = "A,B,…", value_delimiter = ',')]
     pub controllers: Option<Vec<String>>,
-    /// table2: samples (default 30; the paper's Table 2 is the first 8).
+    /// table2, sensitivity: samples (default 30; quick 8 and 3; the paper's Table 2 is the
+    /// first 8). robustness: samples a point (default 8; quick 2).
     #[arg(long, value_name = "N")]
     pub samples: Option<usize>,
     /// tracking: trajectories, comma-separated (default: paper, straight, spiral).
     #[arg(long, value_name = "A,B,…", value_delimiter = ',')]
     pub trajectories: Option<Vec<String>>,
+    /// sensitivity: re-tune ANS (IGWO) and ANFSGA (GA) for every setting with the shipped
+    /// defaults' budget (N = 25, T = 370, case seeds 101-104; quick: N = 10, T = 10, seed 101),
+    /// instead of evaluating the shipped defaults off-design.
+    #[arg(long)]
+    pub retune: bool,
+    /// robustness: mean current speeds to sweep (m/s, increasing; default 0,0.15,0.3,0.45,0.6,0.9).
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub sweep_current: Option<Vec<f64>>,
+    /// robustness: significant wave heights to sweep (m, increasing; default 0,0.25,0.5,1,1.5,2).
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub sweep_hs: Option<Vec<f64>>,
+    /// robustness: parametric model errors to sweep (± %, increasing; default 0,10,20,30,40).
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub sweep_model_error: Option<Vec<f64>>,
+    /// robustness: the grid's current speeds (default 0,0.3,0.6,0.9).
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub grid_current: Option<Vec<f64>>,
+    /// robustness: the grid's model errors (default 0,20,40).
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub grid_model_error: Option<Vec<f64>>,
     /// tuning-variance: optimiser seeds per controller (default 10; quick 3).
     #[arg(long, value_name = "K")]
     pub tuning_seeds: Option<usize>,
@@ -282,6 +331,21 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
         ("--trajectories", args.trajectories.is_some()),
     ];
     let from = args.from.is_some();
+    if args.name != "sensitivity" {
+        refuse(&args.name, &[("--retune", args.retune)])?;
+    }
+    if args.name != "robustness" {
+        refuse(
+            &args.name,
+            &[
+                ("--sweep-current", args.sweep_current.is_some()),
+                ("--sweep-hs", args.sweep_hs.is_some()),
+                ("--sweep-model-error", args.sweep_model_error.is_some()),
+                ("--grid-current", args.grid_current.is_some()),
+                ("--grid-model-error", args.grid_model_error.is_some()),
+            ],
+        )?;
+    }
     if args.name != "tuning-variance" {
         refuse(
             &args.name,
@@ -363,6 +427,58 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
                 .map_err(input)?,
             )
         }
+        "sensitivity" | "robustness" => {
+            refuse(&args.name, &optimiser_flags)?;
+            refuse(
+                &args.name,
+                &[
+                    ("--trajectories", args.trajectories.is_some()),
+                    ("--from", from),
+                ],
+            )?;
+            let controllers = args
+                .controllers
+                .clone()
+                .unwrap_or_else(|| PAPER_CONTROLLERS.map(String::from).to_vec());
+            let seed = args.seed.unwrap_or(1);
+            if args.name == "sensitivity" {
+                let retune = args.retune.then(|| {
+                    let mut r = Retune::shipped();
+                    if args.quick {
+                        r.population = 10;
+                        r.iterations = 10;
+                        r.case_seeds = vec![101];
+                    }
+                    r
+                });
+                let samples = args.samples.unwrap_or(if args.quick { 3 } else { 30 });
+                AnyStudy::Sensitivity(
+                    SensitivityStudy::new(controllers, seed, samples, retune).map_err(input)?,
+                )
+            } else {
+                refuse("robustness", &[("--retune", args.retune)])?;
+                let samples = args.samples.unwrap_or(if args.quick { 2 } else { 8 });
+                let mut sweeps = if args.quick {
+                    Sweeps::quick()
+                } else {
+                    Sweeps::full()
+                };
+                for (v, slot) in [
+                    (&args.sweep_current, &mut sweeps.current),
+                    (&args.sweep_hs, &mut sweeps.hs),
+                    (&args.sweep_model_error, &mut sweeps.model_error),
+                    (&args.grid_current, &mut sweeps.grid_current),
+                    (&args.grid_model_error, &mut sweeps.grid_model_error),
+                ] {
+                    if let Some(v) = v {
+                        *slot = v.clone();
+                    }
+                }
+                AnyStudy::Robustness(
+                    RobustnessStudy::new(controllers, seed, samples, &sweeps).map_err(input)?,
+                )
+            }
+        }
         "tuning-variance" => {
             refuse("tuning-variance", &loop_flags)?;
             refuse(
@@ -424,6 +540,8 @@ pub fn run(args: StudyArgs) -> anyhow::Result<()> {
         AnyStudy::Tracking(s) => execute(s, &args, shard, &sources),
         AnyStudy::Table2(s) => execute(s, &args, shard, &sources),
         AnyStudy::Variance(s) => execute(s, &args, shard, &sources),
+        AnyStudy::Sensitivity(s) => execute(s, &args, shard, &sources),
+        AnyStudy::Robustness(s) => execute(s, &args, shard, &sources),
     })?;
     report(&args.name, &args.out, &outcome);
     if let (AnyStudy::Convergence(_), Some(f)) = (&study, &args.from)
@@ -511,6 +629,8 @@ pub fn run_merge(args: MergeArgs) -> anyhow::Result<()> {
         AnyStudy::Tracking(s) => merge(s, &args.shards, &args.out, p),
         AnyStudy::Table2(s) => merge(s, &args.shards, &args.out, p),
         AnyStudy::Variance(s) => merge(s, &args.shards, &args.out, p),
+        AnyStudy::Sensitivity(s) => merge(s, &args.shards, &args.out, p),
+        AnyStudy::Robustness(s) => merge(s, &args.shards, &args.out, p),
     }
     .map_err(input)?;
     report(&name, &args.out, &o);

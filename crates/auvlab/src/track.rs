@@ -239,6 +239,7 @@ impl LoopArgs {
                 SamplingArg::Stage => DisturbanceSampling::PerStage,
             },
             protocol: self.protocol(),
+            overrides: None,
         };
         self.protocol().validate(self.step).map_err(input_error)?;
         Ok(spec)

@@ -459,3 +459,171 @@ fn bad_study_input_exits_2_and_keeps_what_was_written() {
     );
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// The `cost` that `auvlab track` writes for a recorded command (its `--out` replaced).
+fn track_cost(command: &str, out: &Path) -> f64 {
+    let cmd = command.replace("--out out/track", &format!("--out {}", out.display()));
+    let args: Vec<&str> = cmd.split_whitespace().skip(1).collect();
+    let o = run(&args);
+    // A diverged run exits 1 but writes its summary.
+    assert!(
+        o.status.code() == Some(0) || o.status.code() == Some(1),
+        "{cmd}"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    s["cost"].as_f64().unwrap()
+}
+
+#[test]
+fn sensitivity_rows_reproduce_from_their_commands() {
+    let base = tmp("sens");
+    let d = base.join("s");
+    ok(&[
+        "study",
+        "sensitivity",
+        "-q",
+        "--out",
+        d.to_str().unwrap(),
+        "--controllers",
+        "ans,anfsmc",
+        "--samples",
+        "2",
+    ]);
+    let runs = csv(&d.join("runs.csv"));
+    assert_eq!(
+        runs.len(),
+        14 * 2 * 2,
+        "14 settings, 2 controllers, 2 samples"
+    );
+    let mut checked = 0;
+    for r in runs.iter().filter(|r| r["sample"] == "2") {
+        let out = base.join(format!("t{checked}"));
+        let cost = track_cost(&r["command"], &out);
+        let recorded: f64 = r["cost"].parse().unwrap();
+        assert_eq!(cost.to_bits(), recorded.to_bits(), "{}", r["command"]);
+        checked += 1;
+    }
+    assert_eq!(checked, 28);
+    let rows = csv(&d.join("sensitivity.csv"));
+    // Every factor's default level plus its other levels, per controller.
+    assert_eq!(rows.len(), (7 + 13) * 2);
+    for r in &rows {
+        let empty = r["ep_percent"].is_empty();
+        assert_eq!(empty, r["controller"] == "ans", "{r:?}");
+        assert!(!r["mean_low"].is_empty(), "2 samples give an interval");
+    }
+    let defaults: Vec<&BTreeMap<String, String>> = rows
+        .iter()
+        .filter(|r| r["level"].ends_with("(default)") && r["controller"] == "ans")
+        .collect();
+    assert_eq!(defaults.len(), 7);
+    assert!(defaults.windows(2).all(|w| w[0]["mean"] == w[1]["mean"]));
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn robustness_points_at_the_preset_values_equal_the_preset_and_variance_runs_reproduce() {
+    let base = tmp("rob");
+    let d = base.join("r");
+    ok(&[
+        "study",
+        "robustness",
+        "-q",
+        "--out",
+        d.to_str().unwrap(),
+        "--controllers",
+        "ans",
+        "--samples",
+        "1",
+        "--sweep-current",
+        "0,0.3",
+        "--sweep-hs",
+        "0.5",
+        "--sweep-model-error",
+        "20",
+        "--grid-current",
+        "0.3",
+        "--grid-model-error",
+        "20",
+    ]);
+    let rows = csv(&d.join("robustness.csv"));
+    assert_eq!(rows.len(), 5);
+    // Overrides equal to the `paper` preset's values (0.3 m/s, 0.5 m, ±20 %) are the preset.
+    let t2 = base.join("t2");
+    ok(&[
+        "study",
+        "table2",
+        "-q",
+        "--out",
+        t2.to_str().unwrap(),
+        "--controllers",
+        "ans",
+        "--samples",
+        "1",
+    ]);
+    let preset = &csv(&t2.join("runs.csv"))[0]["cost"];
+    let at_preset: Vec<&String> = rows
+        .iter()
+        .filter(|r| r["current"] != "0")
+        .map(|r| &r["mean"])
+        .collect();
+    assert_eq!(at_preset.len(), 4);
+    assert!(
+        at_preset.iter().all(|m| *m == preset),
+        "{at_preset:?} vs {preset}"
+    );
+    assert_ne!(rows[0]["mean"], *preset, "no current changes the run");
+    fails(
+        &[
+            "study",
+            "robustness",
+            "--out",
+            d.to_str().unwrap(),
+            "--sweep-current",
+            "0.6,0.3",
+        ],
+        "increase",
+    );
+    fails(
+        &[
+            "study",
+            "robustness",
+            "--out",
+            d.to_str().unwrap(),
+            "--grid-model-error",
+            "",
+        ],
+        "grid-model-error",
+    );
+
+    // Tuning variance: each run's recorded tune command gives its tuning cost.
+    let v = base.join("v");
+    ok(&[
+        "study",
+        "tuning-variance",
+        "-q",
+        "--out",
+        v.to_str().unwrap(),
+        "--tuning-seeds",
+        "2",
+        "--pop",
+        "5",
+        "--iters",
+        "2",
+    ]);
+    let runs = csv(&v.join("runs.csv"));
+    assert_eq!(runs.len(), 4);
+    assert_eq!(runs[0]["tuning_seed"], "0");
+    let file = base.join("run.toml");
+    let cmd = runs[3]["command"].replace("--out run.toml", &format!("--out {}", file.display()));
+    let args: Vec<&str> = cmd.split_whitespace().skip(1).collect();
+    ok(&[args.as_slice(), &["-q"]].concat());
+    let table: toml::Table = toml::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let recorded: f64 = runs[3]["cost"].parse().unwrap();
+    assert_eq!(
+        table["cost"].as_float().unwrap().to_bits(),
+        recorded.to_bits()
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -52,11 +52,33 @@ impl Case {
         preset: Option<Preset>,
         seed: u64,
     ) -> Result<Self, ExperimentError> {
+        Self::with_disturbances(
+            nominal,
+            reference,
+            settings,
+            tau_max,
+            preset.map(|p| DisturbanceConfig::from_preset(p, seed)),
+            seed,
+        )
+    }
+
+    /// As [`Case::new`] with a whole disturbance configuration (a preset and overrides of
+    /// any of its values) instead of a preset; its seed is replaced by `seed`.
+    pub fn with_disturbances(
+        nominal: Remus,
+        reference: Trajectory,
+        settings: ClosedLoopSettings,
+        tau_max: Tau,
+        config: Option<DisturbanceConfig>,
+        seed: u64,
+    ) -> Result<Self, ExperimentError> {
         settings.steps()?;
-        let (plant, disturbance) = match preset {
+        let preset = config.as_ref().map(|c| c.preset);
+        let (plant, disturbance) = match config {
             None => (nominal.clone(), None),
-            Some(p) => {
-                let run = DisturbanceConfig::from_preset(p, seed)
+            Some(mut c) => {
+                c.seed = seed;
+                let run = c
                     .resolve()
                     .and_then(|s| {
                         s.realise(nominal.params(), settings.duration + DISTURBANCE_MARGIN_S)

@@ -6,7 +6,9 @@ use crate::protocol::Protocol;
 use crate::{Case, ExperimentError, Trajectory};
 use auv_core::Tau;
 use auv_dynamics::{Remus, RemusParams};
-use disturbances::Preset;
+use disturbances::{
+    CurrentOverrides, DisturbanceConfig, Preset, UncertaintyOverrides, WaveOverrides,
+};
 use serde::{Deserialize, Serialize};
 
 /// Everything of a [`Case`] but its seed, serialisable (limits: `null` is no limit).
@@ -30,6 +32,25 @@ pub struct CaseSpec {
     /// Prefilter, start, Mp definition and control period ([`Protocol`]).
     #[serde(default)]
     pub protocol: Protocol,
+    /// Overrides of the preset's disturbance values (robustness sweeps); needs a preset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub overrides: Option<DisturbanceOverrides>,
+}
+
+/// Overrides of a disturbance preset's current, waves and uncertainty (any value of
+/// `docs/disturbances.md`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DisturbanceOverrides {
+    /// Current values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub current: Option<CurrentOverrides>,
+    /// Wave values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waves: Option<WaveOverrides>,
+    /// Model-uncertainty values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<UncertaintyOverrides>,
 }
 
 impl CaseSpec {
@@ -45,6 +66,7 @@ impl CaseSpec {
             vehicle: None,
             sampling: DisturbanceSampling::default(),
             protocol: Protocol::default(),
+            overrides: None,
         }
     }
 
@@ -96,15 +118,35 @@ impl CaseSpec {
             settings.duration = d;
         }
         settings.sampling = self.sampling;
-        Case::with_protocol(
+        let reference = self.protocol.apply(reference, &mut settings)?;
+        let config = match (self.disturbances, &self.overrides) {
+            (None, Some(_)) => {
+                return Err(ExperimentError::Study {
+                    field: "disturbances".into(),
+                    message: "overrides of disturbance values need a preset".into(),
+                });
+            }
+            (None, None) => None,
+            (Some(p), o) => {
+                let mut c = DisturbanceConfig::from_preset(p, seed);
+                if let Some(o) = o {
+                    c.current = o.current.clone();
+                    c.waves = o.waves.clone();
+                    c.uncertainty = o.uncertainty.clone();
+                }
+                Some(c)
+            }
+        };
+        let mut case = Case::with_disturbances(
             nominal.clone(),
             reference,
             settings,
             self.tau_max(),
-            self.disturbances,
+            config,
             seed,
-            &self.protocol,
-        )
+        )?;
+        case.protocol = Some(self.protocol);
+        Ok(case)
     }
 
     /// The `auvlab` flags (of `track`, `tune` and `compare`) that build this case, defaults

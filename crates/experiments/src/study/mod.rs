@@ -24,6 +24,7 @@
 //! `docs/studies.md`.
 
 pub mod output;
+pub mod sensitivity;
 pub mod table2;
 pub mod tracking;
 pub mod tuning;
@@ -614,14 +615,20 @@ pub enum AnyStudy {
     Table2(table2::Table2Study),
     /// [`variance::VarianceStudy`].
     Variance(variance::VarianceStudy),
+    /// [`sensitivity::SensitivityStudy`].
+    Sensitivity(sensitivity::SensitivityStudy),
+    /// [`sensitivity::RobustnessStudy`].
+    Robustness(sensitivity::RobustnessStudy),
 }
 
 /// The study names, in the order of the paper's Section 4.
-pub const STUDY_NAMES: [&str; 5] = [
+pub const STUDY_NAMES: [&str; 7] = [
     "population",
     "convergence",
     "tracking",
     "table2",
+    "sensitivity",
+    "robustness",
     "tuning-variance",
 ];
 
@@ -680,6 +687,12 @@ impl AnyStudy {
                     t.seeds,
                 )?)
             }
+            "sensitivity" => {
+                let v: sensitivity::SensitivityStudy = field(config, "")?;
+                v.validate()?;
+                AnyStudy::Sensitivity(v)
+            }
+            "robustness" => AnyStudy::Robustness(field(config, "")?),
             "tuning-variance" => {
                 let v: variance::VarianceStudy = field(config, "")?;
                 v.validate()?;
