@@ -125,6 +125,30 @@ fn results_do_not_depend_on_threads_shards_or_interruption() {
     for (i, r) in rows.iter().enumerate() {
         assert_eq!(r["run"], i.to_string());
     }
+    // The Friedman test in summary.json recomputes from runs.csv (blocks = replicates).
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(one.join("summary.json")).unwrap()).unwrap();
+    let test = &summary["friedman_by_population"][0]["test"];
+    let cost = |alg: &str, r: &str| -> f64 {
+        rows.iter()
+            .find(|x| x["algorithm"] == alg && x["population"] == "5" && x["replicate"] == r)
+            .unwrap()["cost"]
+            .parse()
+            .unwrap()
+    };
+    let blocks: Vec<Vec<f64>> = ["0", "1"]
+        .iter()
+        .map(|r| vec![cost("igwo", r), cost("ga", r)])
+        .collect();
+    let f = auvlab_stats::friedman(&blocks).unwrap();
+    assert_eq!(
+        test["p_value"].as_f64().unwrap().to_bits(),
+        f.p_value.to_bits()
+    );
+    assert_eq!(
+        test["statistic"].as_f64().unwrap().to_bits(),
+        f.statistic.to_bits()
+    );
     // Common random numbers: replicate r has the same seeds in every cell.
     let seeds: Vec<(&str, &str)> = rows
         .iter()

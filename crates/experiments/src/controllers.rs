@@ -298,6 +298,23 @@ impl TunableSpace {
             .collect())
     }
 
+    /// The values of a parameter table in vector order (the inverse of [`Self::decode`]'s
+    /// table): every name of the space must be there as a number.
+    pub fn values(&self, table: &toml::Table) -> Result<Vec<f64>, ExperimentError> {
+        self.names
+            .iter()
+            .map(|n| {
+                table
+                    .get(n)
+                    .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+                    .ok_or_else(|| ExperimentError::Parameters {
+                        controller: self.controller.clone(),
+                        message: format!("{n} is missing or not a number"),
+                    })
+            })
+            .collect()
+    }
+
     /// Decodes an optimiser's vector into a parameter table (every name, values clamped to
     /// their bounds against round-off), as `auvlab track --params` reads it.
     pub fn decode(&self, x: &[f64]) -> Result<toml::Table, ExperimentError> {

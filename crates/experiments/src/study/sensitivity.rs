@@ -217,11 +217,7 @@ impl CaseGrid {
         }
         if let Some((p, cost)) = tuned {
             let space = crate::controllers::TunableSpace::of(ctl)?;
-            let v = space
-                .names
-                .iter()
-                .map(|n| p.get(n).and_then(toml::Value::as_float).unwrap_or(f64::NAN))
-                .collect();
+            let v = space.values(&p)?;
             rec.tuned = Some((v, cost));
         }
         Ok(rec)

@@ -309,18 +309,7 @@ impl Grid {
             .map(|h| h.evaluate(&b.controller, Some(&report.params)))
             .collect::<Result<Vec<_>, _>>()?;
         let o = &report.optimiser;
-        let params = self
-            .space
-            .names
-            .iter()
-            .map(|n| {
-                report
-                    .params
-                    .get(n)
-                    .and_then(toml::Value::as_float)
-                    .unwrap_or(f64::NAN)
-            })
-            .collect();
+        let params = self.space.values(&report.params)?;
         Ok(TuningRecord {
             algorithm: c.algorithm.name().to_string(),
             population: c.population,

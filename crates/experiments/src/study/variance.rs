@@ -240,17 +240,7 @@ impl Study for VarianceStudy {
             cost: report.cost,
             heldout_cost: mean_cost(&held),
             heldout_costs: held.iter().map(|r| r.cost()).collect(),
-            params: space
-                .names
-                .iter()
-                .map(|n| {
-                    report
-                        .params
-                        .get(n)
-                        .and_then(toml::Value::as_float)
-                        .unwrap_or(f64::NAN)
-                })
-                .collect(),
+            params: space.values(&report.params)?,
             command: self.command(t, seed),
         })
     }
