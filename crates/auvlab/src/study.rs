@@ -3,9 +3,9 @@
 //! progress bar and prints where the results went.
 
 use crate::InputError;
+use crate::track::LoopArgs;
 use anyhow::Context;
 use disturbances::Preset;
-use experiments::CaseSpec;
 use experiments::study::sensitivity::{Retune, RobustnessStudy, SensitivityStudy, Sweeps};
 use experiments::study::table2::{PAPER_CONTROLLERS, PAPER_SAMPLES, Table2Study};
 use experiments::study::tracking::TrackingStudy;
@@ -142,6 +142,15 @@ pub struct StudyArgs {
     /// tuning-variance: population of every tuning run (default 25; quick 10).
     #[arg(long, value_name = "N")]
     pub pop: Option<usize>,
+    /// The disturbances of every case (none, calm, paper, rough); sensitivity varies them
+    /// around this one, robustness sweeps this preset's values.
+    #[arg(long, value_name = "PRESET", default_value_t = Preset::Paper)]
+    pub disturbances: Preset,
+    /// Vehicle, step, protocol (prefilter, start, Mp, control period), duration, force
+    /// limits and sampling of every case: the studies run the paper's case 1 (tracking: each
+    /// trajectory) with these settings; sensitivity varies one at a time around them.
+    #[command(flatten)]
+    pub case: LoopArgs,
     /// No progress bar.
     #[arg(long, short = 'q')]
     pub quiet: bool,
@@ -207,6 +216,10 @@ fn parse_list(flag: &str, s: &str) -> anyhow::Result<Vec<usize>> {
 
 fn tuning_base(args: &StudyArgs) -> anyhow::Result<TuningBase> {
     let mut base = TuningBase::paper(args.seed.unwrap_or(1));
+    base.case = args.case.spec(
+        "paper",
+        (args.disturbances != Preset::None).then_some(args.disturbances),
+    )?;
     if args.quick {
         base.replicates = QUICK_RUNS;
         base.iterations = QUICK_ITERS;
@@ -319,6 +332,8 @@ fn shard_of(args: &StudyArgs) -> anyhow::Result<Shard> {
 
 /// The study the flags describe, checked.
 fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
+    let preset = (args.disturbances != Preset::None).then_some(args.disturbances);
+    let base = args.case.spec("paper", preset)?;
     let optimiser_flags = [
         ("--algorithms", args.algorithms.is_some()),
         ("--populations", args.populations.is_some()),
@@ -396,7 +411,7 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
                             .map(String::from)
                             .to_vec()
                     }),
-                    Some(Preset::Paper),
+                    base.clone(),
                     args.seed.unwrap_or(1),
                 )
                 .map_err(input)?,
@@ -420,7 +435,7 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
                         .clone()
                         .unwrap_or_else(|| PAPER_CONTROLLERS.map(String::from).to_vec()),
                     BTreeMap::new(),
-                    CaseSpec::standard("paper", Some(Preset::Paper)),
+                    base.clone(),
                     Table2Study::consecutive_seeds(args.seed.unwrap_or(1), samples)
                         .map_err(input)?,
                 )
@@ -453,7 +468,8 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
                 });
                 let samples = args.samples.unwrap_or(if args.quick { 3 } else { 30 });
                 AnyStudy::Sensitivity(
-                    SensitivityStudy::new(controllers, seed, samples, retune).map_err(input)?,
+                    SensitivityStudy::new(base.clone(), controllers, seed, samples, retune)
+                        .map_err(input)?,
                 )
             } else {
                 refuse("robustness", &[("--retune", args.retune)])?;
@@ -475,7 +491,8 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
                     }
                 }
                 AnyStudy::Robustness(
-                    RobustnessStudy::new(controllers, seed, samples, &sweeps).map_err(input)?,
+                    RobustnessStudy::new(base.clone(), controllers, seed, samples, &sweeps)
+                        .map_err(input)?,
                 )
             }
         }
@@ -494,6 +511,7 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
                 args.seed.unwrap_or(0),
                 args.tuning_seeds.unwrap_or(if args.quick { 3 } else { 10 }),
             );
+            v.case = base.clone();
             if args.quick {
                 v.population = 10;
                 v.iterations = 10;

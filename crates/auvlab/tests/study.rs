@@ -529,6 +529,26 @@ fn sensitivity_rows_reproduce_from_their_commands() {
         checked += 1;
     }
     assert_eq!(checked, 28);
+    // Every study takes the loop flags: table2 with the literal steps is that sensitivity row.
+    let t2 = base.join("t2");
+    ok(&[
+        "study",
+        "table2",
+        "-q",
+        "--out",
+        t2.to_str().unwrap(),
+        "--controllers",
+        "ans",
+        "--samples",
+        "1",
+        "--prefilter",
+        "0",
+    ]);
+    let literal = runs
+        .iter()
+        .find(|r| r["factor"] == "prefilter" && r["controller"] == "ans" && r["seed"] == "1")
+        .unwrap();
+    assert_eq!(csv(&t2.join("runs.csv"))[0]["cost"], literal["cost"]);
     let rows = csv(&d.join("sensitivity.csv"));
     // Every factor's default level plus its other levels, per controller.
     assert_eq!(rows.len(), (7 + 13) * 2);
@@ -539,7 +559,7 @@ fn sensitivity_rows_reproduce_from_their_commands() {
     }
     let defaults: Vec<&BTreeMap<String, String>> = rows
         .iter()
-        .filter(|r| r["level"].ends_with("(default)") && r["controller"] == "ans")
+        .filter(|r| r["level"].ends_with("(base)") && r["controller"] == "ans")
         .collect();
     assert_eq!(defaults.len(), 7);
     assert!(defaults.windows(2).all(|w| w[0]["mean"] == w[1]["mean"]));

@@ -674,7 +674,7 @@ impl AnyStudy {
                 AnyStudy::Tracking(tracking::TrackingStudy::new(
                     t.controllers,
                     t.trajectories,
-                    t.disturbances,
+                    t.base,
                     t.seed,
                 )?)
             }

@@ -373,7 +373,7 @@ pub fn sensitivity_cases(default: &CaseSpec) -> Vec<NamedCase> {
         }
     };
     let limits = |x: Option<f64>| {
-        let mut t = crate::DEFAULT_TAU_MAX;
+        let mut t = default.tau_max();
         match x {
             Some(v) => t[0] = v,
             // Effectively unlimited: 10^5 N (N·m) per axis is 20× the largest need of the
@@ -383,7 +383,7 @@ pub fn sensitivity_cases(default: &CaseSpec) -> Vec<NamedCase> {
         CaseSpec::limits_from(&t)
     };
     vec![
-        named("default", "default", &|_| {}),
+        named("default", "base", &|_| {}),
         named("prefilter", "0 s (literal steps)", &|c| {
             c.protocol.prefilter = 0.0
         }),
@@ -416,29 +416,54 @@ pub fn sensitivity_cases(default: &CaseSpec) -> Vec<NamedCase> {
     ]
 }
 
-/// The label of the default level of each factor.
-const DEFAULT_LEVELS: [(&str, &str); 7] = [
-    ("prefilter", "0.5 s (default)"),
-    ("start", "origin (default)"),
-    ("tau_max", "300,8000,1000,10,200,200 (default)"),
-    ("yvv", "-1310 (default)"),
-    ("mp", "offset (default)"),
-    ("disturbances", "paper (default)"),
-    ("control_period", "10 ms (default)"),
+/// The factors, in the order of the summary.
+const FACTORS: [&str; 7] = [
+    "prefilter",
+    "start",
+    "tau_max",
+    "yvv",
+    "mp",
+    "disturbances",
+    "control_period",
 ];
 
+/// The label of the base case's level of `factor`.
+fn base_level(factor: &str, base: &CaseSpec) -> String {
+    let p = &base.protocol;
+    let v = match factor {
+        "prefilter" => format!("{} s", p.prefilter),
+        "start" => p.start.name().to_string(),
+        "tau_max" => base
+            .tau_max()
+            .iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(","),
+        "yvv" => match base.vehicle.as_deref() {
+            None | Some("prestero") => "-1310".into(),
+            Some("prestero-yvv131") => "-131".into(),
+            Some(other) => other.to_string(),
+        },
+        "mp" => p.mp.name().to_string(),
+        "disturbances" => base.disturbances.map_or("none", |d| d.name()).to_string(),
+        _ => format!("{} ms", 1e3 * p.control_period.unwrap_or(base.step)),
+    };
+    format!("{v} (base)")
+}
+
 impl SensitivityStudy {
-    /// The study around the paper's case 1 with the four controllers, n samples from seed S.
+    /// The study around `base` (the paper's case 1 under `paper` with every default by
+    /// default), n samples from seed S.
     pub fn new(
+        base: CaseSpec,
         controllers: Vec<String>,
         seed: u64,
         samples: usize,
         retune: Option<Retune>,
     ) -> Result<Self, ExperimentError> {
-        let default = CaseSpec::standard("paper", Some(Preset::Paper));
         let s = Self {
             grid: CaseGrid {
-                cases: sensitivity_cases(&default),
+                cases: sensitivity_cases(&base),
                 controllers,
                 seeds: super::table2::Table2Study::consecutive_seeds(seed, samples)?,
                 retune,
@@ -458,8 +483,9 @@ impl SensitivityStudy {
     /// shared default case) first, then its other levels.
     fn rows(&self) -> Vec<(String, String, usize)> {
         let mut out = Vec::new();
-        for (factor, label) in DEFAULT_LEVELS {
-            out.push((factor.to_string(), label.to_string(), 0));
+        let base = &self.grid.cases[0].case;
+        for factor in FACTORS {
+            out.push((factor.to_string(), base_level(factor, base), 0));
             for (i, c) in self.grid.cases.iter().enumerate() {
                 if c.factor == factor {
                     out.push((factor.to_string(), c.level.clone(), i));
@@ -594,7 +620,10 @@ impl Study for SensitivityStudy {
                     continue;
                 }
                 default_seen = true;
-                ("default protocol".to_string(), "all defaults".to_string())
+                (
+                    "base protocol".to_string(),
+                    "every factor at its base level".to_string(),
+                )
             } else {
                 (factor, level)
             };
@@ -754,15 +783,24 @@ fn overrides(current: Option<f64>, hs: Option<f64>, error: Option<f64>) -> Distu
 }
 
 impl RobustnessStudy {
-    /// The study: `sweeps` around `paper` on case 1, n samples from seed S.
+    /// The study: `sweeps` around `base` (its preset's values; the paper's case 1 under
+    /// `paper` by default), n samples from seed S.
     pub fn new(
+        base: CaseSpec,
         controllers: Vec<String>,
         seed: u64,
         samples: usize,
         sweeps: &Sweeps,
     ) -> Result<Self, ExperimentError> {
         sweeps.check()?;
-        let base = CaseSpec::standard("paper", Some(Preset::Paper));
+        if base.disturbances.is_none() {
+            return Err(ExperimentError::Study {
+                field: "disturbances".into(),
+                message:
+                    "the robustness sweeps change a preset's values: choose calm, paper or rough"
+                        .into(),
+            });
+        }
         let mut cases = Vec::new();
         let mut push = |factor: &str, coords: Vec<(String, f64)>, o: DisturbanceOverrides| {
             let mut case = base.clone();

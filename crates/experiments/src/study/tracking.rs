@@ -9,7 +9,6 @@ use super::{Study, stats_json};
 use crate::closed_loop::TraceRecorder;
 use crate::spec::CaseSpec;
 use crate::{ExperimentError, controllers};
-use disturbances::Preset;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
@@ -40,8 +39,8 @@ pub struct TrackingStudy {
     pub controllers: Vec<String>,
     /// Trajectories.
     pub trajectories: Vec<String>,
-    /// The disturbances.
-    pub disturbances: Option<Preset>,
+    /// Every loop setting but the trajectory (disturbances, step, limits, vehicle, protocol).
+    pub base: CaseSpec,
     /// The disturbance seed of every run.
     pub seed: u64,
 }
@@ -51,7 +50,7 @@ impl TrackingStudy {
     pub fn new(
         controllers: Vec<String>,
         trajectories: Vec<String>,
-        disturbances: Option<Preset>,
+        base: CaseSpec,
         seed: u64,
     ) -> Result<Self, ExperimentError> {
         for (field, v) in [
@@ -76,7 +75,7 @@ impl TrackingStudy {
         let s = Self {
             controllers,
             trajectories,
-            disturbances,
+            base,
             seed,
         };
         for t in &s.trajectories {
@@ -89,7 +88,10 @@ impl TrackingStudy {
     }
 
     fn spec(&self, trajectory: &str) -> CaseSpec {
-        CaseSpec::standard(trajectory, self.disturbances)
+        CaseSpec {
+            trajectory: trajectory.to_string(),
+            ..self.base.clone()
+        }
     }
 
     fn at(&self, i: usize) -> (&str, &str) {
@@ -181,7 +183,7 @@ impl Study for TrackingStudy {
         let mut files = Vec::new();
         let mut md = format!(
             "# Tracking (Figs. 5–8): cost J of eq. (58), disturbances {}, seed {}\n\n| trajectory |",
-            self.disturbances.map_or("none", |p| p.name()),
+            self.base.disturbances.map_or("none", |p| p.name()),
             self.seed
         );
         for c in &self.controllers {
