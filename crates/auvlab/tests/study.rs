@@ -474,6 +474,60 @@ fn bad_study_input_exits_2_and_keeps_what_was_written() {
     );
     assert!(e.contains("--force") && e.contains("base"), "{e}");
     assert_eq!(before, results(&o));
+    // Shards whose manifests disagree (another study, another configuration) are refused.
+    let t2 = base.join("t2");
+    ok(&[
+        "study",
+        "table2",
+        "-q",
+        "--out",
+        t2.to_str().unwrap(),
+        "--controllers",
+        "ans",
+        "--samples",
+        "2",
+        "--shard",
+        "0",
+        "--shards",
+        "2",
+    ]);
+    let t2b = base.join("t2b");
+    ok(&[
+        "study",
+        "table2",
+        "-q",
+        "--out",
+        t2b.to_str().unwrap(),
+        "--controllers",
+        "ans",
+        "--samples",
+        "3",
+        "--shard",
+        "1",
+        "--shards",
+        "2",
+    ]);
+    let m = base.join("m");
+    fails(
+        &[
+            "merge",
+            "--out",
+            m.to_str().unwrap(),
+            t2.to_str().unwrap(),
+            t2b.to_str().unwrap(),
+        ],
+        "another configuration",
+    );
+    fails(
+        &[
+            "merge",
+            "--out",
+            m.to_str().unwrap(),
+            t2.to_str().unwrap(),
+            out,
+        ],
+        "another configuration",
+    );
     // A file where the folder should be.
     let f = base.join("file");
     std::fs::write(&f, "x").unwrap();
