@@ -725,3 +725,55 @@ fn robustness_points_at_the_preset_values_equal_the_preset_and_variance_runs_rep
     );
     let _ = std::fs::remove_dir_all(&base);
 }
+
+#[test]
+fn the_tracking_study_writes_what_track_writes() {
+    let base = tmp("track");
+    let d = base.join("t");
+    ok(&[
+        "study",
+        "tracking",
+        "-q",
+        "--out",
+        d.to_str().unwrap(),
+        "--controllers",
+        "ans,anfsmc",
+        "--trajectories",
+        "straight,paper",
+    ]);
+    let rows = csv(&d.join("runs.csv"));
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        let (t, c) = (&r["trajectory"], &r["controller"]);
+        let one = base.join(format!("{t}-{c}"));
+        ok(&[
+            "track",
+            "--controller",
+            c,
+            "--trajectory",
+            t,
+            "--disturbances",
+            "paper",
+            "--seed",
+            "1",
+            "--out",
+            one.to_str().unwrap(),
+        ]);
+        let dir = d.join(t).join(c);
+        assert_eq!(
+            std::fs::read(dir.join("trajectory.csv")).unwrap(),
+            std::fs::read(one.join("trajectory.csv")).unwrap()
+        );
+        let mut a: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        let mut b: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(one.join("summary.json")).unwrap())
+                .unwrap();
+        b.as_object_mut().unwrap().remove("wall_time_s");
+        a.as_object_mut().unwrap().remove("provenance");
+        b.as_object_mut().unwrap().remove("provenance");
+        assert_eq!(a, b, "{t} {c}");
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}

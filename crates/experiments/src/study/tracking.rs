@@ -127,6 +127,7 @@ impl Study for TrackingStudy {
         let mut trace = TraceRecorder::default();
         let r = case.run(ctl.as_mut(), &mut trace)?;
         let s = &case.settings;
+        // The keys of `auvlab track`'s summary.json (infinite limits as null).
         let mut summary = json!({
             "controller": c,
             "trajectory": t,
@@ -137,8 +138,11 @@ impl Study for TrackingStudy {
             "tau_max": case.tau_max.iter().copied().collect::<Vec<f64>>(),
             "params": controllers::resolved_params(c, None)?,
             "params_file": null,
-            "vehicle": null,
+            "vehicle": self.base.vehicle.as_deref().unwrap_or("prestero"),
             "sampling": s.sampling,
+            "prefilter_tau": case.reference.prefilter().tau(),
+            "start": self.base.protocol.start,
+            "control_period": s.control_period(),
             "initial_eta": s.initial.eta.iter().copied().collect::<Vec<f64>>(),
             "initial_nu": s.initial.nu.iter().copied().collect::<Vec<f64>>(),
         });
