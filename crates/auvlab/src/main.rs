@@ -16,6 +16,7 @@ macro_rules! say {
 
 mod compare;
 mod optimize;
+mod plot;
 mod scenario;
 mod simulate;
 mod study;
@@ -50,6 +51,9 @@ enum Command {
     Study(study::StudyArgs),
     /// Join the shard folders of one study into one folder with every result.
     Merge(study::MergeArgs),
+    /// Draw every figure and table of the studies (PNG and SVG) and, with --report, the
+    /// self-contained HTML report.
+    Plot(plot::PlotArgs),
     /// Print a Slurm driver script: an array job of K study shards and a merge job after them.
     SlurmScript(study::SlurmArgs),
 }
@@ -77,6 +81,7 @@ fn main() -> ExitCode {
         Command::Study(args) => study::run(args),
         Command::Merge(args) => study::run_merge(args),
         Command::SlurmScript(args) => study::run_slurm(args),
+        Command::Plot(args) => plot::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,5 @@
+//! The figures, by study.
+
+pub(crate) mod compare;
+pub(crate) mod tracking;
+pub(crate) mod tuning;
