@@ -790,8 +790,8 @@ unchanged (X starts 4 m from the vehicle).</li>
 the case-1 depth step, for 20 s. The spiral's missing components (depth, attitude) are the case-1
 depth step, level attitude and the path-tangent heading; one lap, 52.36 s, starting on the path.</li>
 <li>Cost J = Σⱼ(ISEⱼ + IAEⱼ + Mpⱼ/4) of eq. (58) with a robust overshoot definition (units mixed as
-in the paper); a run that leaves the envelope costs a graded penalty 1e5·(1 + (T − t_fail)/T), never
-NaN. Disturbances are evaluated once per 10-ms step and held (changes J by 5e-4 relative).</li>
+in the paper); a run that leaves the envelope costs a graded penalty 1e5·(1 + (T − t_fail)/T),
+never an undefined number. Disturbances are evaluated once per 10-ms step and held (changes J by 5e-4 relative).</li>
 </ul>
 <h3>The studies (docs/studies.md)</h3>
 <ul>

@@ -425,7 +425,7 @@ impl Figure for Fig9 {
                     "no transient/steady split:",
                     "decomposition.csv holds no finite",
                     "cost_transient and cost_steady",
-                    "(this build of the table2 study writes NaN there)",
+                    "(this build of the table2 study leaves them undefined)",
                 ],
             )?;
             return Ok(());
