@@ -635,7 +635,7 @@ fn browser_check(root: &Path, args: &[String]) -> Result<()> {
             format!("--screenshot={}", page.display()),
         ],
     )?;
-    let played = format!("{base}?autoplay=1&speed=4#viewer");
+    let played = format!("{base}?autoplay=1&speed=4&only=viewer");
     let (_, log2) = headless(
         &bin,
         &played,

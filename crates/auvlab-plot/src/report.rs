@@ -59,6 +59,7 @@ code{background:#f1f1f1;padding:0 3px}
 .controls{display:flex;flex-wrap:wrap;gap:10px;align-items:center;margin:8px 0}
 .controls input[type=range]{flex:1;min-width:240px}
 .controls label{white-space:nowrap}
+body.only-viewer header,body.only-viewer footer,body.only-viewer main>:not(#viewer-section){display:none}
 .swatch{display:inline-block;width:14px;height:14px;border-radius:3px;vertical-align:middle;margin-right:3px}
 "#;
 
@@ -694,11 +695,11 @@ pub fn viewer_data(data: &TrackingData) -> Value {
 
 fn viewer(track: Option<&StudyDir>) -> Result<String, PlotError> {
     let mut h = String::from(
-        "<h2 id=\"viewer\">3-D view: the vehicle along the paths (the paper's Fig. 7 animation)</h2>",
+        "<section id=\"viewer-section\"><h2 id=\"viewer\">3-D view: the vehicle along the paths (the paper's Fig. 7 animation)</h2>",
     );
     let Some(s) = track else {
         h += "<p>The tracking study's folder is absent: run <code>auvlab study tracking</code>.</p>\
-              <script type=\"application/json\" id=\"viewer-data\">{\"trajectories\":[]}</script>";
+              <script type=\"application/json\" id=\"viewer-data\">{\"trajectories\":[]}</script></section>";
         return Ok(h);
     };
     let data = TrackingData::load(s)?;
@@ -707,8 +708,8 @@ fn viewer(track: Option<&StudyDir>) -> Result<String, PlotError> {
         .replace("</", "<\\/");
     let _ = write!(
         h,
-        "<div class=\"viewer\"><p>Every controller's vehicle (REMUS 100 to scale: 1.6 m × 0.19 m; \
-         orientation from φ, θ, ψ) on the chosen path, disturbances {}, seed {}; sampled every \
+        "<div class=\"viewer\"><p>Every controller's vehicle (the REMUS 100, 1.6 m × 0.19 m, drawn 3× its size by \
+         default so that it is visible on a 20-m path; choose 1× for true size; orientation from φ, θ, ψ) on the chosen path, disturbances {}, seed {}; sampled every \
          0.1 s from the 10-ms runs. Drag to rotate, shift-drag (or right-drag) to pan, wheel to \
          zoom; the slider scrubs.</p>\
          <div class=\"controls\">\
@@ -717,11 +718,12 @@ fn viewer(track: Option<&StudyDir>) -> Result<String, PlotError> {
          <span>t = <output id=\"time\">0.0</output> s · frame <output id=\"frame-index\">0</output></span>\
          <label>path <select id=\"traj\"></select></label>\
          <label>speed <select id=\"speed\"><option value=\"0.5\">0.5×</option><option value=\"1\" selected>1×</option><option value=\"2\">2×</option><option value=\"4\">4×</option></select></label>\
+         <label>vehicle <select id=\"scale\"><option value=\"1\">1× (true size)</option><option value=\"3\" selected>3×</option><option value=\"6\">6×</option></select></label>\
          <label><input id=\"follow\" type=\"checkbox\"> follow</label>\
          <button id=\"reset-view\" type=\"button\">reset view</button></div>\
          <div class=\"controls\" id=\"toggles\"></div>\
          <canvas id=\"view3d\" width=\"1120\" height=\"620\" data-frame=\"0\"></canvas></div>\
-         <script type=\"application/json\" id=\"viewer-data\">{json}</script>",
+         <script type=\"application/json\" id=\"viewer-data\">{json}</script></section>",
         esc(&data.disturbances),
         esc(&data.seed)
     );

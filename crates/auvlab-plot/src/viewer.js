@@ -23,6 +23,8 @@
   var el = function (id) { return document.getElementById(id); };
   var playBtn = el("play"), scrub = el("scrub"), timeOut = el("time"), frameOut = el("frame-index");
   var trajSel = el("traj"), speedSel = el("speed"), follow = el("follow"), toggles = el("toggles");
+  var scaleSel = el("scale");
+  function vscale() { return scaleSel ? (parseFloat(scaleSel.value) || 1) : 1; }
 
   var state = { traj: 0, frame: 0, pos: 0, playing: false, timer: null, visible: {} };
   var cam = { yaw: -2.2, pitch: 0.55, dist: 20, target: [0, 0, 0], pan: [0, 0, 0] };
@@ -54,7 +56,7 @@
     var t = trajs[state.traj], b = bounds(t);
     cam.target = [(b.lo[0] + b.hi[0]) / 2, (b.lo[1] + b.hi[1]) / 2, (b.lo[2] + b.hi[2]) / 2];
     var d = Math.hypot(b.hi[0] - b.lo[0], b.hi[1] - b.lo[1], b.hi[2] - b.lo[2]);
-    cam.dist = Math.max(4, 1.5 * d);
+    cam.dist = Math.max(4, 1.15 * d);
     cam.yaw = -2.2; cam.pitch = 0.55; cam.pan = [0, 0, 0];
   }
 
@@ -145,6 +147,8 @@
   }
   function vehicleFaces(r, k, faces) {
     var Rm = rot(r.phi[k], r.theta[k], r.psi[k]), pos = [r.x[k], r.y[k], r.z[k]];
+    var sc = vscale();
+    Rm = Rm.map(function (row) { return row.map(function (v) { return v * sc; }); });
     var pts = stations.map(function (st) {
       var a = [];
       for (var j = 0; j < ring; j++) {
@@ -287,6 +291,7 @@
   trajSel.addEventListener("change", function () { pause(); selectTraj(+trajSel.value); });
   el("reset-view").addEventListener("click", function () { resetView(); draw(); });
   follow.addEventListener("change", draw);
+  if (scaleSel) scaleSel.addEventListener("change", draw);
 
   // Rotate (drag), pan (shift- or right-drag), zoom (wheel, pinch via ctrl-wheel).
   var drag = null;
@@ -334,5 +339,6 @@
     if (sp) speedSel.value = sp[1];
     play();
   }
+  if (/[?&]only=viewer(&|$)/.test(q)) document.body.classList.add("only-viewer");
   if (window.location.hash === "#viewer") { var v = document.getElementById("viewer"); if (v) v.scrollIntoView(); }
 })();
