@@ -924,7 +924,7 @@ impl Figure for RobustnessGrid<'_> {
             let xl = move |v: &f64| {
                 let i = v.floor() as usize;
                 if (v - v.floor() - 0.5).abs() < 1e-6 && i < cur.len() {
-                    fmt_num(cur[i])
+                    fmt_tick(cur[i])
                 } else {
                     String::new()
                 }
@@ -932,7 +932,7 @@ impl Figure for RobustnessGrid<'_> {
             let yl = move |v: &f64| {
                 let i = v.floor() as usize;
                 if (v - v.floor() - 0.5).abs() < 1e-6 && i < err.len() {
-                    fmt_num(err[i])
+                    fmt_tick(err[i])
                 } else {
                     String::new()
                 }
@@ -1064,7 +1064,7 @@ impl Figure for TuningVariance {
             root,
             "Tuning variance — held-out J of each controller, tuned again with other seeds",
             &format!(
-                "up to {n} tuning seeds per controller; box = quartiles, dots = held-out J, ○ = in-sample J"
+                "up to {n} tuning seeds per controller; box = quartiles, dots = held-out J, ◇ = in-sample J"
             ),
         )?;
         let entries = vec![
