@@ -84,7 +84,7 @@ pub struct StudyArgs {
     /// anfsga, qpso-mpc, anfsmc).
     #[arg(long, value_name = "A,B,…", value_delimiter = ',')]
     pub controllers: Option<Vec<String>>,
-    /// table2, sensitivity: samples (default 30; quick 8 and 3; the paper's Table 2 is the
+    /// table2, sensitivity: samples (default 30; quick 8 and 2; the paper's Table 2 is the
     /// first 8). robustness: samples a point (default 8; quick 2).
     #[arg(long, value_name = "N")]
     pub samples: Option<usize>,
@@ -466,7 +466,7 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
                     }
                     r
                 });
-                let samples = args.samples.unwrap_or(if args.quick { 3 } else { 30 });
+                let samples = args.samples.unwrap_or(if args.quick { 2 } else { 30 });
                 AnyStudy::Sensitivity(
                     SensitivityStudy::new(base.clone(), controllers, seed, samples, retune)
                         .map_err(input)?,

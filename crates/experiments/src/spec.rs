@@ -119,24 +119,7 @@ impl CaseSpec {
         }
         settings.sampling = self.sampling;
         let reference = self.protocol.apply(reference, &mut settings)?;
-        let config = match (self.disturbances, &self.overrides) {
-            (None, Some(_)) => {
-                return Err(ExperimentError::Study {
-                    field: "disturbances".into(),
-                    message: "overrides of disturbance values need a preset".into(),
-                });
-            }
-            (None, None) => None,
-            (Some(p), o) => {
-                let mut c = DisturbanceConfig::from_preset(p, seed);
-                if let Some(o) = o {
-                    c.current = o.current.clone();
-                    c.waves = o.waves.clone();
-                    c.uncertainty = o.uncertainty.clone();
-                }
-                Some(c)
-            }
-        };
+        let config = self.disturbance_config(seed)?;
         let mut case = Case::with_disturbances(
             nominal.clone(),
             reference,
@@ -147,6 +130,30 @@ impl CaseSpec {
         )?;
         case.protocol = Some(self.protocol);
         Ok(case)
+    }
+
+    /// The disturbance configuration for `seed`: the preset with the overrides (`None`
+    /// without a preset).
+    pub fn disturbance_config(
+        &self,
+        seed: u64,
+    ) -> Result<Option<DisturbanceConfig>, ExperimentError> {
+        match (self.disturbances, &self.overrides) {
+            (None, Some(_)) => Err(ExperimentError::Study {
+                field: "disturbances".into(),
+                message: "overrides of disturbance values need a preset".into(),
+            }),
+            (None, None) => Ok(None),
+            (Some(p), o) => {
+                let mut c = DisturbanceConfig::from_preset(p, seed);
+                if let Some(o) = o {
+                    c.current = o.current.clone();
+                    c.waves = o.waves.clone();
+                    c.uncertainty = o.uncertainty.clone();
+                }
+                Ok(Some(c))
+            }
+        }
     }
 
     /// The `auvlab` flags (of `track`, `tune` and `compare`) that build this case, defaults

@@ -574,7 +574,7 @@ impl Figure for Sensitivity {
         let rest = titled(
             root,
             "Sensitivity — ANSIGWO's enhancement EP (eq. 64) over each baseline, per factor and level",
-            "dot = EP from the means, line = its 95 % interval; right of 0: ANSIGWO costs less",
+            "dot = EP from the means, line = its 95 % interval; right of 0: ANSIGWO costs less; ◀ = beyond the axis (value shown)",
         )?;
         let entries: Vec<(Key, String)> = self
             .baselines
@@ -593,13 +593,18 @@ impl Figure for Sensitivity {
             .iter()
             .flat_map(|r| r.eps.iter().flat_map(|e| [e.1, e.2, e.3]))
             .chain([0.0]);
+        // EP ≤ 100 % always; below, a diverging controller can reach −10⁵ % and would hide
+        // every other row: the axis stops at CLIP and farther values are marked at its edge
+        // with their number.
+        const CLIP: f64 = -100.0;
         let (lo, hi) = finite_range(vals).unwrap_or((-1.0, 1.0));
-        let (lo, hi) = padded(lo, hi, 0.06);
+        let (lo, hi) = padded(lo.max(CLIP), hi.min(100.0), 0.06);
+        let clip = |v: f64| v.clamp(lo, hi);
         let n = self.rows.len() as f64;
         let mut chart = ChartBuilder::on(&plot)
             .margin(12)
             .x_label_area_size(46)
-            .y_label_area_size(260)
+            .y_label_area_size(300)
             .build_cartesian_2d(lo..hi, n..0f64)
             .map_err(draw_err)?;
         let fm = |v: &f64| fmt_tick(*v);
@@ -647,13 +652,31 @@ impl Figure for Sensitivity {
                 let col = controller_colour(b);
                 chart
                     .draw_series([PathElement::new(
-                        vec![(*l, yy), (*h, yy)],
+                        vec![(clip(*l), yy), (clip(*h), yy)],
                         col.stroke_width(3),
                     )])
                     .map_err(draw_err)?;
-                chart
-                    .draw_series(std::iter::once(Circle::new((*e, yy), 5, col.filled())))
-                    .map_err(draw_err)?;
+                if *e < lo {
+                    chart
+                        .draw_series(std::iter::once(TriangleMarker::new(
+                            (lo, yy),
+                            7,
+                            col.filled(),
+                        )))
+                        .map_err(draw_err)?;
+                    text_at(
+                        &chart,
+                        &plot,
+                        (lo, yy),
+                        (10, 0),
+                        format!("◀ {} %", fmt_tick(*e)),
+                        font_c(12.0, col).pos(Pos::new(HPos::Left, VPos::Center)),
+                    )?;
+                } else {
+                    chart
+                        .draw_series(std::iter::once(Circle::new((*e, yy), 5, col.filled())))
+                        .map_err(draw_err)?;
+                }
                 if *f > 0 {
                     text_at(
                         &chart,

@@ -35,7 +35,7 @@ pub struct NamedCase {
     pub factor: String,
     /// The level's label.
     pub level: String,
-    /// Sweep coordinates (robustness: current speed, H_s, model error), when any.
+    /// Robustness: the point's effective mean current speed, H_s and model error.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub coordinates: Vec<(String, f64)>,
     /// The case.
@@ -433,12 +433,8 @@ fn base_level(factor: &str, base: &CaseSpec) -> String {
     let v = match factor {
         "prefilter" => format!("{} s", p.prefilter),
         "start" => p.start.name().to_string(),
-        "tau_max" => base
-            .tau_max()
-            .iter()
-            .map(|x| x.to_string())
-            .collect::<Vec<_>>()
-            .join(","),
+        // The levels change X (or every axis): the base by its X limit.
+        "tau_max" => format!("X = {} N", base.tau_max()[0]),
         "yvv" => match base.vehicle.as_deref() {
             None | Some("prestero") => "-1310".into(),
             Some("prestero-yvv131") => "-131".into(),
@@ -802,10 +798,10 @@ impl RobustnessStudy {
             });
         }
         let mut cases = Vec::new();
-        let mut push = |factor: &str, coords: Vec<(String, f64)>, o: DisturbanceOverrides| {
+        let mut push = |factor: &str, swept: Vec<(String, f64)>, o: DisturbanceOverrides| {
             let mut case = base.clone();
             case.overrides = Some(o);
-            let level = coords
+            let level = swept
                 .iter()
                 .map(|(k, v)| format!("{k}={v}"))
                 .collect::<Vec<_>>()
@@ -813,7 +809,7 @@ impl RobustnessStudy {
             cases.push(NamedCase {
                 factor: factor.into(),
                 level,
-                coordinates: coords,
+                coordinates: Vec::new(),
                 case,
             });
         };
@@ -842,6 +838,28 @@ impl RobustnessStudy {
                     overrides(Some(v), None, Some(e)),
                 );
             }
+        }
+        // Every point's effective current speed, H_s and model error (the preset's where not
+        // swept), for the tables and plots.
+        for nc in &mut cases {
+            let d = nc
+                .case
+                .disturbance_config(seed)?
+                .expect("a preset")
+                .resolve()
+                .map_err(|e| ExperimentError::Disturbances(e.to_string()))?;
+            let on = |enabled: bool, v: f64| if enabled { v } else { 0.0 };
+            nc.coordinates = vec![
+                (
+                    "current".into(),
+                    on(d.current.enabled, d.current.mean_speed),
+                ),
+                ("hs".into(), on(d.waves.enabled, d.waves.hs)),
+                (
+                    "model_error".into(),
+                    on(d.uncertainty.enabled, d.uncertainty.hydro_percent),
+                ),
+            ];
         }
         let s = Self {
             grid: CaseGrid {
