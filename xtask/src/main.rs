@@ -3,7 +3,7 @@
 //! ```text
 //! cargo xtask ci              # what .ci/run does: fmt check, clippy -D warnings, tests
 //! cargo xtask bench [NAME]    # criterion benches (all, or one bench target) and a summary
-//! cargo xtask run-default     # the README's main job (the quick Table 2 comparison), into out/
+//! cargo xtask run-default     # the README's main job: reproduce --quick, into out/reproduce
 //! cargo xtask reproduce       # every figure and table of the paper's Section 4 and report.html
 //! cargo xtask browser-check REPORT   # headless Chromium: no console error, the 3-D view plays
 //! ```
@@ -36,10 +36,10 @@ fn main() -> Result<()> {
 const HELP: &str = "cargo xtask <task>
 
 tasks:
-  ci             cargo fmt --check, clippy --workspace --all-targets -D warnings, cargo test --workspace --locked
+  ci             cargo fmt --check, clippy --workspace --all-targets -D warnings, cargo test --workspace --locked,
+                 reproduce --quick into out/ci-reproduce and its browser check (what .ci/run does)
   bench [NAME]   run the criterion benches (all, or the bench target NAME) and print the medians
-  run-default    run the README's main job (ANSIGWO, ANFSGA, QPSO-MPC, ANFSMC on the paper's case under the paper
-                 disturbances, 8 seeds: the quick form of the paper's Table 2) into out/compare
+  run-default    run the README's main job: reproduce --quick (every study, figure, table and the report)
   reproduce [--quick|--full] [--only fig3,fig4,table1,fig5,fig6,fig7,fig8,table2,fig9,sensitivity,robustness,tuning-variance]
             [--jobs N] [--out DIR] [--bathymetry FILE [--origin LON,LAT] [--elevation]] [--synthetic-seafloor]
                  build the release auvlab, run the studies the items need (resuming what is in DIR; --quick, the
@@ -83,7 +83,18 @@ fn ci(root: &Path) -> Result<()> {
             "warnings",
         ],
     )?;
-    cargo(root, &["test", "--workspace", "--locked"])
+    cargo(root, &["test", "--workspace", "--locked"])?;
+    let out = root.join("out/ci-reproduce");
+    let s = |a: &str| a.to_string();
+    reproduce(root, &[s("--quick"), s("--out"), out.display().to_string()])?;
+    browser_check(
+        root,
+        &[
+            out.join("report.html").display().to_string(),
+            s("--out"),
+            root.join("out/ci-browser-check").display().to_string(),
+        ],
+    )
 }
 
 fn bench(root: &Path, name: Option<&str>) -> Result<()> {
@@ -146,21 +157,7 @@ fn human(ns: f64) -> String {
 }
 
 fn run_default(root: &Path) -> Result<()> {
-    std::fs::create_dir_all(root.join("out"))?;
-    cargo(
-        root,
-        &[
-            "run",
-            "--release",
-            "--locked",
-            "-p",
-            "auvlab",
-            "--",
-            "compare",
-            "--out",
-            "out/compare",
-        ],
-    )
+    reproduce(root, &["--quick".to_string()])
 }
 
 /// The items `reproduce` knows, and the studies each needs (in the order they run).

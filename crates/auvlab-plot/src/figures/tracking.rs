@@ -79,8 +79,10 @@ impl TrackingData {
         let seed = cfg
             .and_then(|c| c.get("seed"))
             .map_or_else(|| "?".into(), |v| v.to_string());
+        // The study's case: `config.base.disturbances` (null: none).
         let disturbances = cfg
-            .and_then(|c| c.get("disturbances"))
+            .and_then(|c| c.get("base"))
+            .and_then(|b| b.get("disturbances"))
             .and_then(Value::as_str)
             .unwrap_or("none")
             .to_string();
