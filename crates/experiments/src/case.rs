@@ -5,7 +5,10 @@
 //! the cost that `tune` writes into a parameter file is, bit for bit, the cost that `track
 //! --params` reports for the same trajectory, disturbances and seed.
 
-use crate::closed_loop::{ClosedLoopSettings, Observer, RunResult, run_closed_loop};
+use crate::closed_loop::{
+    BoundedRun, ClosedLoopSettings, CostBound, Observer, RunResult, run_closed_loop,
+    run_closed_loop_bounded,
+};
 use crate::{ExperimentError, Protocol, Trajectory, controllers};
 use auv_core::{Controller, NoDisturbance, Tau};
 use auv_dynamics::Remus;
@@ -199,6 +202,33 @@ impl Case {
                 &self.reference,
                 &self.settings,
                 observer,
+            ),
+        }
+    }
+
+    /// As [`Case::run`] without an observer, stopping as soon as the objective's lower bound
+    /// reaches `bound` ([`crate::closed_loop::run_closed_loop_bounded`]).
+    pub fn run_bounded(
+        &self,
+        controller: &mut dyn Controller,
+        bound: &CostBound,
+    ) -> Result<BoundedRun, ExperimentError> {
+        match &self.disturbance {
+            None => run_closed_loop_bounded(
+                &self.plant,
+                &NoDisturbance,
+                controller,
+                &self.reference,
+                &self.settings,
+                bound,
+            ),
+            Some(d) => run_closed_loop_bounded(
+                &self.plant,
+                d,
+                controller,
+                &self.reference,
+                &self.settings,
+                bound,
             ),
         }
     }

@@ -317,7 +317,132 @@ where
     C: Controller + ?Sized,
     O: Observer + ?Sized,
 {
-    let start = std::time::Instant::now();
+    match run_loop(
+        plant,
+        disturbance,
+        controller,
+        reference,
+        settings,
+        observer,
+        None,
+    )? {
+        BoundedRun::Complete(r) => Ok(r),
+        BoundedRun::Stopped { .. } => unreachable!("a loop without a bound never stops at one"),
+    }
+}
+
+/// Where a bound-aware run may stop (bound-aware evaluation, `docs/experiments.md`).
+///
+/// The objective of a tuning candidate is (Σ_{i<k} J_i + J_k + Σ_{i>k} J_i) / `divisor`, the
+/// mean over cases of eq. (58) or J_fail; run k is the one in progress, `prefix` the sum of
+/// the costs of the runs before it (in the order the mean adds them). At a sample where the
+/// accumulator's lower bound of the tracking cost is p
+/// ([`MetricsAccumulator::cost_lower_bound`]), the objective is at least
+///
+/// L = (prefix + min(p, 1e5)) / divisor
+///
+/// because run k either completes with J_k ≥ p or leaves the envelope later and costs
+/// J_fail = 1e5·(1 + (T − t_fail)/T) ≥ 1e5, the runs after it cost ≥ 0, and + and / by a
+/// positive number round monotonically. The run stops at the first checked sample with
+/// L ≥ `bound` and reports L: the candidate's cost is at least its bound, whatever the rest
+/// of the run would have done. Checked every [`CostBound::CHECK_EVERY`] samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CostBound {
+    /// The bound the objective is compared with.
+    pub bound: f64,
+    /// The sum of the costs of the earlier runs of the same objective (0 for one run).
+    pub prefix: f64,
+    /// The number of runs the objective averages (1 for one run).
+    pub divisor: f64,
+}
+
+impl CostBound {
+    /// Samples between two checks of the bound (the check costs about as much as six
+    /// divisions; a stop comes at most this many samples late).
+    pub const CHECK_EVERY: usize = 4;
+
+    /// The bound of a single run's cost.
+    pub fn of_one_run(bound: f64) -> Self {
+        Self {
+            bound,
+            prefix: 0.0,
+            divisor: 1.0,
+        }
+    }
+
+    /// The lower bound L of the objective given the lower bound `p` of the current run's
+    /// tracking cost, if it has reached the bound (`None` for a NaN `p`: no conclusion).
+    #[inline]
+    pub fn reached(&self, p: f64) -> Option<f64> {
+        if p.is_nan() {
+            return None;
+        }
+        let l = (self.prefix + p.min(FAIL_COST_SCALE)) / self.divisor;
+        (l >= self.bound).then_some(l)
+    }
+}
+
+/// The outcome of a bound-aware run ([`run_closed_loop_bounded`]).
+// Returned once per run, by value: boxing the result would only add an allocation.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+pub enum BoundedRun {
+    /// The run completed (or left the envelope) before its bound was reached: the same
+    /// result, bit for bit, as [`run_closed_loop`].
+    Complete(RunResult),
+    /// The run stopped because the objective's lower bound reached the bound.
+    Stopped {
+        /// The lower bound L of [`CostBound`] at the stop (≥ the bound).
+        lower_bound: f64,
+        /// Time of the last sample (s).
+        t: f64,
+        /// Integration steps taken.
+        steps: usize,
+    },
+}
+
+/// As [`run_closed_loop`] without an observer, stopping as soon as the objective's lower
+/// bound reaches `bound` ([`CostBound`]). Every operation of the simulation is the same as in
+/// [`run_closed_loop`]; the check only reads the accumulator, so a run that does not stop
+/// returns the identical [`RunResult`].
+pub fn run_closed_loop_bounded<D, C>(
+    plant: &Remus,
+    disturbance: &D,
+    controller: &mut C,
+    reference: &dyn Reference,
+    settings: &ClosedLoopSettings,
+    bound: &CostBound,
+) -> Result<BoundedRun, ExperimentError>
+where
+    D: Disturbance + ?Sized,
+    C: Controller + ?Sized,
+{
+    run_loop(
+        plant,
+        disturbance,
+        controller,
+        reference,
+        settings,
+        &mut (),
+        Some(bound),
+    )
+}
+
+/// Everything [`run_closed_loop`] checks before its first step: the settings and the
+/// controller's period. A run that passes it cannot return an error.
+pub fn check_run<C: Controller + ?Sized>(
+    controller: &C,
+    settings: &ClosedLoopSettings,
+) -> Result<(), ExperimentError> {
+    preflight(controller, settings).map(|_| ())
+}
+
+/// The checks of [`check_run`] and what they compute: N, the hold ratio, the integrator and
+/// the accumulator.
+fn preflight<C: Controller + ?Sized>(
+    controller: &C,
+    settings: &ClosedLoopSettings,
+) -> Result<(usize, usize, Rk4, MetricsAccumulator), ExperimentError> {
     let n = settings.steps()?;
     let h = settings.step;
     let hold = control_ratio(settings.control_period, h)?;
@@ -335,8 +460,29 @@ where
         ));
     }
     let rk4 = Rk4::new(h).map_err(|e| ExperimentError::invalid("step", h, e.to_string()))?;
-    let mut acc = MetricsAccumulator::new(h, settings.settle_time)?
+    let acc = MetricsAccumulator::new(h, settings.settle_time)?
         .with_mp(settings.mp, settings.step_targets);
+    Ok((n, hold, rk4, acc))
+}
+
+/// The loop of [`run_closed_loop`] and [`run_closed_loop_bounded`].
+fn run_loop<D, C, O>(
+    plant: &Remus,
+    disturbance: &D,
+    controller: &mut C,
+    reference: &dyn Reference,
+    settings: &ClosedLoopSettings,
+    observer: &mut O,
+    bound: Option<&CostBound>,
+) -> Result<BoundedRun, ExperimentError>
+where
+    D: Disturbance + ?Sized,
+    C: Controller + ?Sized,
+    O: Observer + ?Sized,
+{
+    let start = std::time::Instant::now();
+    let (n, hold, rk4, mut acc) = preflight(controller, settings)?;
+    let h = settings.step;
     let form = QuaternionForm(plant);
     let sin_limit = FAIL_PITCH.sin();
     let mut x: Vec13 = settings.initial.to_quaternion_vector();
@@ -365,6 +511,16 @@ where
             break;
         }
         acc.push_sample(&e, &state.eta);
+        if let Some(b) = bound
+            && k % CostBound::CHECK_EVERY == 0
+            && let Some(lower_bound) = b.reached(acc.cost_lower_bound())
+        {
+            return Ok(BoundedRun::Stopped {
+                lower_bound,
+                t,
+                steps,
+            });
+        }
         if k == n {
             observer.observe(&TraceRow {
                 t,
@@ -447,7 +603,7 @@ where
             (true, Some(why), t_fail)
         }
     };
-    Ok(RunResult {
+    Ok(BoundedRun::Complete(RunResult {
         metrics,
         tracking_cost,
         diverged,
@@ -455,5 +611,5 @@ where
         t_end,
         steps,
         wall_time_s: start.elapsed().as_secs_f64(),
-    })
+    }))
 }

@@ -40,8 +40,8 @@ pub mod tuning;
 
 pub use case::Case;
 pub use closed_loop::{
-    ClosedLoopSettings, DisturbanceSampling, Observer, RunResult, TraceRecorder, TraceRow,
-    run_closed_loop,
+    BoundedRun, ClosedLoopSettings, CostBound, DisturbanceSampling, Observer, RunResult,
+    TraceRecorder, TraceRow, run_closed_loop, run_closed_loop_bounded,
 };
 pub use controllers::TunableSpace;
 pub use ctc::{ComputedTorque, saturate_direction};
@@ -51,7 +51,9 @@ pub use protocol::{MpMode, Protocol, StartMode};
 pub use reference::{PaperCase1, Prefilter, Spiral, StraightLine, Trajectory};
 pub use replay::{ForceRecord, Replay};
 pub use spec::CaseSpec;
-pub use tuning::{TuneReport, TuneSettings, TuningProblem, tune};
+pub use tuning::{
+    Progress, SimulationCounts, TuneReport, TuneSettings, TuningProblem, tune, tune_with,
+};
 
 /// The crate's error type under its conventional name.
 pub type Error = ExperimentError;

@@ -279,26 +279,76 @@ impl MetricsAccumulator {
         self.saturated += usize::from(saturated);
     }
 
-    /// The metrics of the samples pushed so far.
-    pub fn finish(&self) -> Metrics {
-        let arr = |v: &Eta| -> [f64; 6] { std::array::from_fn(|j| v[j]) };
-        let offset: [f64; 6] = std::array::from_fn(|j| {
+    /// Mp_j of [`MpMode::Offset`] (percent).
+    #[inline]
+    fn mp_offset(&self) -> [f64; 6] {
+        std::array::from_fn(|j| {
             let e0 = self.e0[j].abs();
             if e0 < MP_EPSILON {
                 0.0
             } else {
                 100.0 * self.crossing[j].max(0.0) / e0
             }
-        });
-        let literal: [f64; 6] = std::array::from_fn(|j| 100.0 * self.literal[j]);
-        let textbook: [f64; 6] = std::array::from_fn(|j| {
+        })
+    }
+
+    /// Mp_j of [`MpMode::Literal`] (percent).
+    #[inline]
+    fn mp_literal(&self) -> [f64; 6] {
+        std::array::from_fn(|j| 100.0 * self.literal[j])
+    }
+
+    /// Mp_j of [`MpMode::Textbook`] (percent).
+    #[inline]
+    fn mp_textbook(&self) -> [f64; 6] {
+        std::array::from_fn(|j| {
             let f = self.step_targets[j];
             if f == 0.0 {
                 0.0
             } else {
                 100.0 * self.beyond[j] / f.abs()
             }
-        });
+        })
+    }
+
+    /// J of eq. (58) from its terms, the one expression [`MetricsAccumulator::finish`] and
+    /// [`MetricsAccumulator::cost_lower_bound`] share.
+    #[inline]
+    fn cost_of(ise: &[f64; 6], iae: &[f64; 6], mp: &[f64; 6]) -> f64 {
+        (0..6).map(|j| ise[j] + iae[j] + mp[j] / 4.0).sum()
+    }
+
+    /// A lower bound of the cost J (eq. 58) that the run will have when it completes,
+    /// whatever samples are pushed after these: J of the samples so far.
+    ///
+    /// Why it is one, in floating point: every ISE_j and IAE_j only grows (each trapezoid
+    /// term is ≥ 0 and rounding to nearest is monotone, so fl(a + x) ≥ a for x ≥ 0); the
+    /// offset and textbook Mp_j are running maxima (an update only when the new value is
+    /// strictly larger) put through the same monotone expression as in `finish`; and J is
+    /// the same sum of monotone operations (`cost_of`). The literal Mp is updated on the test
+    /// e > l·z, whose rounding can let an update lower the stored ratio l by up to 2 ulp
+    /// (fl(e/z) ≥ l(1 − 2ε)); over at most 10⁹ + 1 samples ([`crate::ClosedLoopSettings::steps`]
+    /// allows no more) that is a factor ≥ 1 − 4.5·10⁻⁷, so the literal term enters the bound
+    /// scaled by 1 − 10⁻⁶. It is a bound of the tracking cost only: a run that leaves the
+    /// envelope later costs J_fail ≥ 1e5 instead (`closed_loop::CostBound`).
+    #[inline]
+    pub fn cost_lower_bound(&self) -> f64 {
+        let ise: [f64; 6] = std::array::from_fn(|j| self.ise[j]);
+        let iae: [f64; 6] = std::array::from_fn(|j| self.iae[j]);
+        let mp = match self.mp_mode {
+            MpMode::Offset => self.mp_offset(),
+            MpMode::Literal => std::array::from_fn(|j| 100.0 * (self.literal[j] * (1.0 - 1e-6))),
+            MpMode::Textbook => self.mp_textbook(),
+        };
+        Self::cost_of(&ise, &iae, &mp)
+    }
+
+    /// The metrics of the samples pushed so far.
+    pub fn finish(&self) -> Metrics {
+        let arr = |v: &Eta| -> [f64; 6] { std::array::from_fn(|j| v[j]) };
+        let offset = self.mp_offset();
+        let literal = self.mp_literal();
+        let textbook = self.mp_textbook();
         let mp = match self.mp_mode {
             MpMode::Offset => offset,
             MpMode::Literal => literal,
@@ -306,7 +356,7 @@ impl MetricsAccumulator {
         };
         let ise = arr(&self.ise);
         let iae = arr(&self.iae);
-        let cost = (0..6).map(|j| ise[j] + iae[j] + mp[j] / 4.0).sum();
+        let cost = Self::cost_of(&ise, &iae, &mp);
         let mp_quarter: f64 = mp.iter().map(|m| m / 4.0).sum();
         let n = self.settled_n.max(1) as f64;
         let rms = std::array::from_fn(|j| {

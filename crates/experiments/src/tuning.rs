@@ -16,15 +16,16 @@
 
 use crate::ExperimentError;
 use crate::case::Case;
-use crate::closed_loop::{FAIL_COST_SCALE, RunResult};
+use crate::closed_loop::{BoundedRun, CostBound, FAIL_COST_SCALE, RunResult, check_run};
 use crate::controllers::TunableSpace;
 use metaheuristics::study::{Algorithm, AlgorithmConfig};
 use metaheuristics::{
-    Bounds, Budget, Checkpoint, Control, Evaluation, Executor, IterationRecord, OptResult, Problem,
-    Solver, Termination,
+    BestSoFar, Bounds, Budget, Checkpoint, Control, Evaluated, Evaluation, Executor,
+    IterationRecord, OptResult, Problem, Solver, Termination,
 };
 use serde::Serialize;
 use serde::de::DeserializeOwned;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The cost of a candidate the controller refuses to build (cannot happen for a decoded
 /// in-bounds vector; kept finite and equal to the worst failure penalty, J_fail at t = 0).
@@ -32,10 +33,36 @@ pub const REJECTED_COST: f64 = 2.0 * FAIL_COST_SCALE;
 
 /// A controller's tunable vector on one or more cases, as an optimiser's problem: the cost
 /// is the mean over the cases of eq. (58) (or the failure penalty).
+///
+/// It evaluates with a bound ([`Problem::cost_bounded`]): the cases are run one after the
+/// other, each stopping as soon as the mean's lower bound reaches the bound
+/// ([`CostBound`]), and the candidate then costs "at least" that lower bound.
 pub struct TuningProblem<'a> {
     cases: &'a [Case],
     space: TunableSpace,
     bounds: Bounds,
+    counts: Counters,
+}
+
+/// Work counters of a [`TuningProblem`] (relaxed atomics: evaluations run in parallel).
+#[derive(Default)]
+struct Counters {
+    runs: AtomicU64,
+    steps: AtomicU64,
+    stopped: AtomicU64,
+}
+
+/// What a [`TuningProblem`] simulated: closed-loop runs started, integration steps taken,
+/// and runs stopped at their bound.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SimulationCounts {
+    /// Closed-loop runs started (one per case per evaluated candidate, fewer when a
+    /// candidate's bound was reached before its last case).
+    pub runs: u64,
+    /// Integration steps taken over all runs.
+    pub steps: u64,
+    /// Runs stopped at their bound.
+    pub stopped: u64,
 }
 
 impl<'a> TuningProblem<'a> {
@@ -55,7 +82,25 @@ impl<'a> TuningProblem<'a> {
             cases,
             space,
             bounds,
+            counts: Counters::default(),
         })
+    }
+
+    /// What this problem has simulated so far.
+    pub fn simulation_counts(&self) -> SimulationCounts {
+        SimulationCounts {
+            runs: self.counts.runs.load(Ordering::Relaxed),
+            steps: self.counts.steps.load(Ordering::Relaxed),
+            stopped: self.counts.stopped.load(Ordering::Relaxed),
+        }
+    }
+
+    fn count(&self, steps: usize, stopped: bool) {
+        self.counts.runs.fetch_add(1, Ordering::Relaxed);
+        self.counts.steps.fetch_add(steps as u64, Ordering::Relaxed);
+        if stopped {
+            self.counts.stopped.fetch_add(1, Ordering::Relaxed);
+        }
     }
 
     /// The tunable space.
@@ -68,8 +113,59 @@ impl<'a> TuningProblem<'a> {
         let table = self.space.decode(x)?;
         self.cases
             .iter()
-            .map(|c| c.evaluate(&self.space.controller, Some(&table)))
+            .map(|c| {
+                let r = c.evaluate(&self.space.controller, Some(&table))?;
+                self.count(r.steps, false);
+                Ok(r)
+            })
             .collect()
+    }
+
+    /// [`Problem::cost_bounded`]: as [`Problem::cost`], stopping at `bound`.
+    ///
+    /// Exactness: every controller is built and every run checked ([`check_run`]) before the
+    /// first step, so a candidate the exact path rejects ([`REJECTED_COST`]) is rejected here
+    /// too and a checked run cannot fail later; runs that complete are the exact runs, and
+    /// their mean is computed by [`mean_cost`] as in [`Problem::cost`]; a run stopped at its
+    /// bound proves that the mean is at least the [`CostBound`] lower bound reported.
+    fn cost_with_bound(&self, x: &[f64], bound: f64) -> Evaluated {
+        let Ok(table) = self.space.decode(x) else {
+            return Evaluated::Exact(REJECTED_COST);
+        };
+        let mut controllers = Vec::with_capacity(self.cases.len());
+        for c in self.cases {
+            match c.controller(&self.space.controller, Some(&table)) {
+                Ok(ctrl) if check_run(ctrl.as_ref(), &c.settings).is_ok() => controllers.push(ctrl),
+                _ => return Evaluated::Exact(REJECTED_COST),
+            }
+        }
+        let mut runs = Vec::with_capacity(self.cases.len());
+        let mut rule = CostBound {
+            bound,
+            prefix: 0.0,
+            divisor: self.cases.len() as f64,
+        };
+        for (c, mut ctrl) in self.cases.iter().zip(controllers) {
+            // The runs still to come cost at least 0.
+            if let Some(v) = rule.reached(0.0) {
+                return Evaluated::AtLeast(v);
+            }
+            match c.run_bounded(ctrl.as_mut(), &rule) {
+                Ok(BoundedRun::Complete(r)) => {
+                    self.count(r.steps, false);
+                    rule.prefix += r.cost();
+                    runs.push(r);
+                }
+                Ok(BoundedRun::Stopped {
+                    lower_bound, steps, ..
+                }) => {
+                    self.count(steps, true);
+                    return Evaluated::AtLeast(lower_bound);
+                }
+                Err(_) => return Evaluated::Exact(REJECTED_COST),
+            }
+        }
+        Evaluated::Exact(mean_cost(&runs))
     }
 }
 
@@ -82,6 +178,14 @@ impl Problem for TuningProblem<'_> {
         match self.runs(x) {
             Ok(r) => mean_cost(&r),
             Err(_) => REJECTED_COST,
+        }
+    }
+
+    fn cost_bounded(&self, x: &[f64], bound: f64) -> Evaluated {
+        if bound < f64::INFINITY {
+            self.cost_with_bound(x, bound)
+        } else {
+            Evaluated::Exact(self.cost(x))
         }
     }
 }
@@ -124,6 +228,23 @@ pub struct TuneReport {
     pub optimiser: OptResult,
     /// The closed-loop cost of the hand-set parameters on the same case (the start point).
     pub hand_set_cost: f64,
+    /// What the optimiser's evaluations simulated (the re-evaluation of the result and of
+    /// the hand-set start not included).
+    pub simulated: SimulationCounts,
+}
+
+/// How [`tune_with`] reports progress.
+pub enum Progress<'a> {
+    /// Every [`IterationRecord`], its population statistics (`mean`, `std`, `min`, `max`)
+    /// those of exact evaluation: the population's costs are kept exact, so bound-aware
+    /// evaluation may skip only candidates whose cost is discarded (what [`tune`] does).
+    Records(&'a mut dyn FnMut(&IterationRecord)),
+    /// Records of which the callback reads only `iteration`, `evaluations`, `best_cost` and
+    /// `elapsed_s` ([`metaheuristics::BestSoFar`]): bound-aware evaluation may also skip
+    /// candidates whose cost would only have entered the population statistics. Every
+    /// result, the best-so-far history, the checkpoints (which keep the population's costs
+    /// exact) and those four fields are bit-identical to [`Progress::Records`].
+    BestSoFar(&'a mut dyn FnMut(&IterationRecord)),
 }
 
 /// The mean cost of runs (the tuning objective over several cases).
@@ -133,13 +254,36 @@ pub fn mean_cost(runs: &[RunResult]) -> f64 {
 
 /// Tunes `settings.controller` on `cases`. `progress` sees every iteration's record;
 /// `checkpoint` (when `settings.checkpoint_every > 0`) receives a JSON snapshot of the run
-/// from which `resume` continues bit-identically.
+/// from which `resume` continues bit-identically. Evaluation is bound-aware
+/// ([`TuningProblem`]), with the population's costs kept exact ([`Progress::Records`]):
+/// everything is bit-identical to evaluating every candidate exactly.
 pub fn tune(
     cases: &[Case],
     settings: &TuneSettings,
     progress: &mut dyn FnMut(&IterationRecord),
     checkpoint: Option<&mut dyn FnMut(serde_json::Value)>,
     resume: Option<serde_json::Value>,
+) -> Result<TuneReport, ExperimentError> {
+    tune_with(
+        cases,
+        settings,
+        Progress::Records(progress),
+        checkpoint,
+        resume,
+        true,
+    )
+}
+
+/// [`tune`] with a choice of progress reporting ([`Progress`]) and of bound-aware
+/// evaluation (`bound_aware = false` evaluates every candidate exactly: the reference that
+/// the bit-identity tests compare with).
+pub fn tune_with(
+    cases: &[Case],
+    settings: &TuneSettings,
+    progress: Progress<'_>,
+    checkpoint: Option<&mut dyn FnMut(serde_json::Value)>,
+    resume: Option<serde_json::Value>,
+    bound_aware: bool,
 ) -> Result<TuneReport, ExperimentError> {
     let space = TunableSpace::of(&settings.controller)?;
     let start = space.encode(&space.hand_set)?;
@@ -159,6 +303,7 @@ pub fn tune(
         progress,
         checkpoint,
         resume,
+        bound_aware,
     };
     let optimiser = match config {
         AlgorithmConfig::Igwo(a) => run.go(a),
@@ -171,6 +316,7 @@ pub fn tune(
         AlgorithmConfig::Qpso(a) => run.go(a),
         AlgorithmConfig::Random(a) => run.go(a),
     }?;
+    let simulated = problem.simulation_counts();
     let params = problem.space.decode(&optimiser.best_position)?;
     let runs = cases
         .iter()
@@ -183,6 +329,7 @@ pub fn tune(
         runs,
         optimiser,
         hand_set_cost,
+        simulated,
     })
 }
 
@@ -191,9 +338,10 @@ struct Runner<'a, 'b, 'c> {
     problem: &'a TuningProblem<'a>,
     settings: &'a TuneSettings,
     start: Vec<Vec<f64>>,
-    progress: &'b mut dyn FnMut(&IterationRecord),
+    progress: Progress<'b>,
     checkpoint: Option<&'c mut dyn FnMut(serde_json::Value)>,
     resume: Option<serde_json::Value>,
+    bound_aware: bool,
 }
 
 impl Runner<'_, '_, '_> {
@@ -210,15 +358,23 @@ impl Runner<'_, '_, '_> {
             progress,
             checkpoint,
             resume,
+            bound_aware,
         } = self;
-        let mut ex = Executor::new(problem, solver, settings.population)
+        let ex = Executor::new(problem, solver, settings.population)
             .budget(Budget::Iterations(settings.iterations))
             .seed(settings.seed)
             .evaluation(settings.evaluation)
-            .observer(move |r: &IterationRecord| {
-                progress(r);
+            .bound_aware(bound_aware);
+        let mut ex = match progress {
+            Progress::Records(f) => ex.observer(move |r: &IterationRecord| {
+                f(r);
                 Control::Continue
-            });
+            }),
+            Progress::BestSoFar(f) => ex.observer(BestSoFar(move |r: &IterationRecord| {
+                f(r);
+                Control::Continue
+            })),
+        };
         if !start.is_empty() {
             ex = ex.initial_positions(start);
         }

@@ -186,6 +186,42 @@ pub trait Solver: Sync {
     fn step(&self, state: &mut Self::State, ctx: &mut Context<'_, '_>);
 }
 
+/// The larger of two bounds (`+∞` if either is; never NaN for non-NaN inputs).
+#[inline]
+pub(crate) fn max_bound(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
+/// A bound `b` for the Metropolis test `accept(f) = Δ ≤ 0 ∨ u < exp(−Δ/τ)`,
+/// `Δ = f − f_old` (in floating point exactly as [`crate::HgwoSa`] evaluates it): every
+/// cost `f ≥ b` is rejected, so a candidate evaluated with bound `b` that reports a lower
+/// bound `v ≥ b` is rejected as its exact cost would be. `+∞` (evaluate exactly) when no
+/// such bound can be given safely (`f_old` or `τ` not finite, `τ < 1e-200`, `u = 0`).
+///
+/// Derivation (`docs/metaheuristics.md`, "Bound-aware evaluation"): with
+/// `q = ln u − 10⁻¹²`, `δ = (−q)·τ·(1 + 10⁻¹²)` and
+/// `b = max(f_old + δ(1 + 2⁻³⁰) + |f_old|·2⁻⁵⁰, next_up(f_old))`, every `f ≥ b` has
+/// `fl(f − f_old) ≥ δ > 0` (the margins exceed the rounding of the two sums), hence
+/// `fl(−Δ/τ) < q`, and `exp` (error < 1 ulp) of anything below `q` is below `u` (the 10⁻¹²
+/// margin exceeds the errors of `ln` and `exp` by three orders of magnitude).
+pub(crate) fn metropolis_bound(f_old: f64, u: f64, temperature: f64) -> f64 {
+    const INF: f64 = f64::INFINITY;
+    if !(f_old.is_finite() && u > 0.0 && temperature.is_finite() && temperature >= 1e-200) {
+        return INF;
+    }
+    let ln_u = u.ln();
+    if ln_u.is_nan() || ln_u >= 0.0 {
+        return INF;
+    }
+    let q = ln_u - 1e-12;
+    let delta = (-q) * temperature * (1.0 + 1e-12);
+    let b = f_old + delta * (1.0 + 2f64.powi(-30)) + f_old.abs() * 2f64.powi(-50);
+    if !b.is_finite() {
+        return INF;
+    }
+    max_bound(b, f_old.next_up())
+}
+
 /// Componentwise clip of every row of `x` (length multiple of `D`) into the box.
 #[inline]
 pub fn clip_rows(bounds: &Bounds, x: &mut [f64]) {
@@ -218,6 +254,64 @@ pub fn midpoint_repair(bounds: &Bounds, y: &mut [f64], prev: &[f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The Metropolis test exactly as `HgwoSa::step` evaluates it.
+    fn accept(f: f64, f_old: f64, u: f64, t: f64) -> bool {
+        let delta = f - f_old;
+        delta <= 0.0 || u < (-delta / t).exp()
+    }
+
+    #[test]
+    fn every_cost_past_the_metropolis_bound_is_rejected() {
+        let mut r = Rng::seed_from_u64(9);
+        let olds = [0.0, 1e-300, 3.7, 11.678654853100301, 1e5, 1.9e5, 1e300];
+        for _ in 0..200_000 {
+            let f_old = if r.uniform() < 0.3 {
+                olds[r.below(olds.len())]
+            } else {
+                10f64.powf(r.range(-5.0, 6.0))
+            };
+            let u = match r.below(10) {
+                0 => 1.0 - f64::EPSILON,
+                1 => f64::EPSILON,
+                _ => r.uniform(),
+            };
+            let t = 10f64.powf(r.range(-199.0, 6.0));
+            let b = metropolis_bound(f_old, u, t);
+            if b.is_infinite() {
+                assert!(u == 0.0 || t < 1e-200 || !(f_old + t * 40.0).is_finite());
+                continue;
+            }
+            assert!(b > f_old);
+            // The bound itself, the next floats and a spread above it are all rejected.
+            let mut f = b;
+            for _ in 0..4 {
+                assert!(
+                    !accept(f, f_old, u, t),
+                    "f {f} old {f_old} u {u} t {t} b {b}"
+                );
+                f = f.next_up();
+            }
+            for k in 0..8 {
+                let f = b + (b - f_old) * (k as f64) * 0.37;
+                assert!(
+                    !accept(f, f_old, u, t),
+                    "f {f} old {f_old} u {u} t {t} b {b}"
+                );
+            }
+            // And it is not far above the exact threshold f_old + τ(−ln u): by the margins,
+            // 1e-12·τ (which dominates for u near 1), a relative 1e-9 and 2⁻⁵⁰|f_old|.
+            let exact = f_old + t * (-u.ln());
+            assert!(
+                b <= exact + 2e-12 * t + 1e-9 * (b - f_old) + 4e-15 * f_old.abs() + 1e-300,
+                "{b} vs {exact}"
+            );
+        }
+        assert!(metropolis_bound(f64::INFINITY, 0.5, 1.0).is_infinite());
+        assert!(metropolis_bound(1.0, 0.0, 1.0).is_infinite());
+        assert!(metropolis_bound(1.0, 0.5, 0.0).is_infinite());
+        assert!(metropolis_bound(1.0, 0.5, f64::INFINITY).is_infinite());
+    }
 
     #[test]
     fn repairs_match_their_reference_rules() {

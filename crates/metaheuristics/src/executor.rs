@@ -69,11 +69,37 @@ pub struct IterationRecord {
 pub trait Observer {
     /// Sees the record of the iteration just completed.
     fn observe(&mut self, record: &IterationRecord) -> Control;
+
+    /// Whether this observer reads the population statistics of the records (`mean`,
+    /// `std`, `min`, `max`). While any observer does (the default), every cost stored in
+    /// the population is exact, so those statistics are exactly those of exact evaluation;
+    /// an observer that reads only `iteration`, `evaluations`, `best_cost` and `elapsed_s`
+    /// says `false` ([`BestSoFar`]) and lets bound-aware evaluation skip more work
+    /// (`docs/metaheuristics.md`, "Bound-aware evaluation").
+    fn needs_population_costs(&self) -> bool {
+        true
+    }
 }
 
 impl<F: FnMut(&IterationRecord) -> Control> Observer for F {
     fn observe(&mut self, record: &IterationRecord) -> Control {
         self(record)
+    }
+}
+
+/// An observer that reads only `iteration`, `evaluations`, `best_cost` and `elapsed_s` of
+/// each record (a progress bar): it does not need the population's costs, so it does not
+/// keep bound-aware evaluation from skipping the candidates whose costs only feed the
+/// population statistics. The `mean`, `std`, `min` and `max` it is handed are then over
+/// costs some of which may be lower bounds; the fields it reads are exact.
+pub struct BestSoFar<F>(pub F);
+
+impl<F: FnMut(&IterationRecord) -> Control> Observer for BestSoFar<F> {
+    fn observe(&mut self, record: &IterationRecord) -> Control {
+        (self.0)(record)
+    }
+    fn needs_population_costs(&self) -> bool {
+        false
     }
 }
 
@@ -166,6 +192,7 @@ pub struct Executor<'p, S: Solver> {
     observers: Vec<Box<dyn Observer + 'p>>,
     checkpoint: Option<(usize, CheckpointHook<'p, S>)>,
     resume: Option<Checkpoint<S::State>>,
+    bound_aware: bool,
 }
 
 impl<'p, S: Solver> Executor<'p, S> {
@@ -185,7 +212,18 @@ impl<'p, S: Solver> Executor<'p, S> {
             observers: Vec::new(),
             checkpoint: None,
             resume: None,
+            bound_aware: true,
         }
+    }
+
+    /// Bound-aware evaluation (default `true`): solvers hand each candidate the bound
+    /// below which its exact cost matters, and a [`Problem`] that overrides
+    /// [`Problem::cost_bounded`] may stop there. Every decision, the best-so-far history,
+    /// the result, the records observers see and the checkpoints are bit-identical to
+    /// `false` (exact evaluation of every candidate); only work is saved.
+    pub fn bound_aware(mut self, on: bool) -> Self {
+        self.bound_aware = on;
+        self
     }
 
     /// Sets the budget.
@@ -284,7 +322,18 @@ impl<'p, S: Solver> Executor<'p, S> {
     }
 
     /// Draws, checks and evaluates the initial population; returns a [`Run`] ready to step.
+    /// A run stepped by hand keeps every population cost exact (its [`Run::record`] and
+    /// [`Run::checkpoint`] may be read at any time).
     pub fn start(&mut self) -> Result<Run<'p, S>>
+    where
+        S: Clone,
+    {
+        self.start_with(true)
+    }
+
+    /// [`Executor::start`]; `population_exact`: whether every population cost must stay
+    /// exact (see [`Evaluator::population_costs_needed`]).
+    fn start_with(&mut self, population_exact: bool) -> Result<Run<'p, S>>
     where
         S: Clone,
     {
@@ -301,6 +350,7 @@ impl<'p, S: Solver> Executor<'p, S> {
                 )));
             }
             let mut eval = Evaluator::new(self.problem, self.evaluation);
+            eval.set_bounds_policy(self.bound_aware, population_exact);
             eval.set_evaluations(cp.evaluations);
             return Ok(Run {
                 solver: self.solver.clone(),
@@ -342,6 +392,7 @@ impl<'p, S: Solver> Executor<'p, S> {
             }
         }
         let mut eval = Evaluator::new(self.problem, self.evaluation);
+        eval.set_bounds_policy(self.bound_aware, population_exact);
         eval.evaluate(&pop.x, &mut pop.f);
         let state = {
             let mut ctx = Context {
@@ -372,7 +423,11 @@ impl<'p, S: Solver> Executor<'p, S> {
     where
         S: Clone,
     {
-        let mut run = self.start()?;
+        // Population costs must stay exact when an observer reads their statistics or a
+        // checkpoint records them.
+        let population_exact =
+            self.checkpoint.is_some() || self.observers.iter().any(|o| o.needs_population_costs());
+        let mut run = self.start_with(population_exact)?;
         let mut termination = Termination::Budget;
         if !self.notify(&run) {
             termination = Termination::Observer;
@@ -489,6 +544,11 @@ impl<'p, S: Solver> Run<'p, S> {
     /// Evaluations used.
     pub fn evaluations(&self) -> u64 {
         self.eval.evaluations()
+    }
+
+    /// Evaluations that stopped at their bound (bound-aware evaluation).
+    pub fn stopped_evaluations(&self) -> u64 {
+        self.eval.stopped_evaluations()
     }
 
     /// The current [`IterationRecord`].

@@ -61,7 +61,7 @@ pub use crate::core::{
 };
 pub use crate::error::{Error, Result};
 pub use crate::executor::{
-    Budget, Checkpoint, Control, Executor, HistoryObserver, IterationRecord, Observer, OptResult,
-    Run, Termination,
+    BestSoFar, Budget, Checkpoint, Control, Executor, HistoryObserver, IterationRecord, Observer,
+    OptResult, Run, Termination,
 };
-pub use crate::problem::{Bounds, Evaluation, Evaluator, FnProblem, Problem};
+pub use crate::problem::{Bounds, Evaluated, Evaluation, Evaluator, FnProblem, Problem};

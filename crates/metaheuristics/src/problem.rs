@@ -86,6 +86,37 @@ impl Bounds {
     }
 }
 
+/// The result of a bound-aware evaluation ([`Problem::cost_bounded`]).
+///
+/// `AtLeast(v)` says that the exact cost is at least `v`, and is only returned when
+/// `v >= bound`: the evaluation stopped as soon as it could prove that the candidate does
+/// not beat the bound it was given. A solver that compares the value with a threshold no
+/// larger than the bound therefore reaches the same decision with `v` as with the exact
+/// cost (`docs/metaheuristics.md`, "Bound-aware evaluation").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Evaluated {
+    /// The exact cost.
+    Exact(f64),
+    /// A lower bound of the cost that has reached the bound asked for.
+    AtLeast(f64),
+}
+
+impl Evaluated {
+    /// The cost, or the lower bound.
+    #[inline]
+    pub fn value(self) -> f64 {
+        match self {
+            Evaluated::Exact(v) | Evaluated::AtLeast(v) => v,
+        }
+    }
+
+    /// Whether the value is the exact cost.
+    #[inline]
+    pub fn is_exact(self) -> bool {
+        matches!(self, Evaluated::Exact(_))
+    }
+}
+
 /// A box-bounded continuous objective to be **minimised**.
 ///
 /// Implement [`Problem::bounds`] and [`Problem::cost`]; the executor calls
@@ -93,6 +124,14 @@ impl Bounds {
 /// `N × D`), which by default evaluates the rows in parallel with rayon when asked to,
 /// writing `out[i]` for row `i` (so the result never depends on the thread count).
 /// Override `cost_batch` to batch differently (SIMD, GPU, a process pool).
+///
+/// **Bound-aware evaluation.** Many decisions of an optimiser only need to know whether a
+/// candidate beats a threshold known before it is evaluated (a personal best, the third
+/// leader of a grey-wolf pack). Solvers pass such a bound per candidate; an objective that
+/// can prove early that its cost will be at least the bound (a closed-loop cost that only
+/// grows along the run) overrides [`Problem::cost_bounded`] to stop there and return
+/// [`Evaluated::AtLeast`]. The default evaluates exactly, so every objective works
+/// unchanged.
 ///
 /// A cost that is NaN is treated as `+∞` by the executor (documented treatment: a
 /// diverging simulation is the worst possible candidate; it can never become the best).
@@ -113,6 +152,37 @@ pub trait Problem: Sync {
 
     /// Cost of one point `x` (`x.len() == self.bounds().dim()`, `x` inside the box).
     fn cost(&self, x: &[f64]) -> f64;
+
+    /// Cost of `x`, or a proof that it is at least `bound`: `Exact(f)` with the exact cost
+    /// `f` (whatever its relation to `bound`), or `AtLeast(v)` with `bound <= v <= f`. An
+    /// infinite or NaN `bound` asks for the exact cost. The default is `Exact(self.cost(x))`.
+    fn cost_bounded(&self, x: &[f64], bound: f64) -> Evaluated {
+        let _ = bound;
+        Evaluated::Exact(self.cost(x))
+    }
+
+    /// [`Problem::cost_bounded`] of the rows of `xs` with the bounds `bounds` (one per row)
+    /// into `out` (`xs.len() == out.len() * D`, `bounds.len() == out.len()`), in parallel
+    /// with rayon when `parallel` (each result written to its own index).
+    fn cost_batch_bounded(
+        &self,
+        xs: &[f64],
+        bounds: &[f64],
+        out: &mut [Evaluated],
+        parallel: bool,
+    ) {
+        let d = self.bounds().dim();
+        if parallel && out.len() > 1 {
+            xs.par_chunks_exact(d)
+                .zip(bounds.par_iter())
+                .zip(out.par_iter_mut())
+                .for_each(|((x, &b), o)| *o = self.cost_bounded(x, b));
+        } else {
+            for ((x, &b), o) in xs.chunks_exact(d).zip(bounds).zip(out.iter_mut()) {
+                *o = self.cost_bounded(x, b);
+            }
+        }
+    }
 
     /// Costs of the rows of `xs` (`xs.len() == out.len() * D`) into `out`.
     fn cost_batch(&self, xs: &[f64], out: &mut [f64], parallel: bool) {
@@ -138,6 +208,18 @@ impl<P: Problem + ?Sized> Problem for &P {
     }
     fn cost_batch(&self, xs: &[f64], out: &mut [f64], parallel: bool) {
         (**self).cost_batch(xs, out, parallel)
+    }
+    fn cost_bounded(&self, x: &[f64], bound: f64) -> Evaluated {
+        (**self).cost_bounded(x, bound)
+    }
+    fn cost_batch_bounded(
+        &self,
+        xs: &[f64],
+        bounds: &[f64],
+        out: &mut [Evaluated],
+        parallel: bool,
+    ) {
+        (**self).cost_batch_bounded(xs, bounds, out, parallel)
     }
 }
 
@@ -185,12 +267,26 @@ impl Evaluation {
 }
 
 /// Counts evaluations and maps NaN to `+∞`; handed to solvers by the executor.
+///
+/// Solvers evaluate with [`Evaluator::evaluate`] (exact costs) or
+/// [`Evaluator::evaluate_bounded`] (a bound per candidate: the value written is the exact
+/// cost or a lower bound that reached the bound, see [`Evaluated`]). Whether bounds are
+/// used at all, and whether the population's costs must stay exact for the statistics of
+/// [`crate::IterationRecord`] and for checkpoints, is the executor's decision
+/// ([`Evaluator::population_costs_needed`]).
 #[derive(Clone)]
 pub struct Evaluator<'a> {
     problem: &'a dyn Problem,
     evaluations: u64,
     /// `Some(parallel)` once the first evaluation has been timed.
     parallel: Option<bool>,
+    /// Bounds are passed on to the problem (`false`: every evaluation is exact).
+    bound_aware: bool,
+    /// Every cost stored in a population must be exact.
+    population_exact: bool,
+    /// Evaluations that returned [`Evaluated::AtLeast`].
+    stopped: u64,
+    scratch: Vec<Evaluated>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -200,7 +296,34 @@ impl<'a> Evaluator<'a> {
             problem,
             evaluations: 0,
             parallel: (mode == Evaluation::Sequential).then_some(false),
+            bound_aware: true,
+            population_exact: true,
+            stopped: 0,
+            scratch: Vec::new(),
         }
+    }
+
+    /// Sets whether bounds reach the problem (`false`: [`Evaluator::evaluate_bounded`] is
+    /// [`Evaluator::evaluate`]) and whether population costs must stay exact.
+    pub fn set_bounds_policy(&mut self, bound_aware: bool, population_exact: bool) {
+        self.bound_aware = bound_aware;
+        self.population_exact = population_exact;
+    }
+
+    /// Whether every cost a solver stores in its population (and so in
+    /// [`crate::IterationRecord`]'s statistics and in checkpoints) must be exact. When
+    /// `true`, a solver may ask for a bound only on candidates whose cost is discarded
+    /// unless it beats the bound (a greedy replacement, a rejected Metropolis move); when
+    /// `false`, also on candidates whose cost only feeds those statistics.
+    #[inline]
+    pub fn population_costs_needed(&self) -> bool {
+        self.population_exact
+    }
+
+    /// Evaluations so far that stopped at their bound ([`Evaluated::AtLeast`]).
+    #[inline]
+    pub fn stopped_evaluations(&self) -> u64 {
+        self.stopped
     }
 
     /// Whether populations are evaluated with rayon (`None`: not decided yet, i.e.
@@ -242,6 +365,39 @@ impl<'a> Evaluator<'a> {
         for o in out.iter_mut() {
             if o.is_nan() {
                 *o = f64::INFINITY;
+            }
+        }
+        self.evaluations += out.len() as u64;
+    }
+
+    /// Evaluates the rows of `xs` into `out` with one bound per row (`bounds[i]`, `+∞` for
+    /// an exact cost): `out[i]` is the exact cost (NaN ⇒ `+∞`) or, when the problem could
+    /// prove that the cost is at least `bounds[i]`, a lower bound `>= bounds[i]`. Counts
+    /// them as evaluations. Without bound-aware evaluation (or before the first batch has
+    /// decided on parallelism) this is [`Evaluator::evaluate`].
+    pub fn evaluate_bounded(&mut self, xs: &[f64], bounds: &[f64], out: &mut [f64]) {
+        debug_assert_eq!(bounds.len(), out.len());
+        let Some(parallel) = self.parallel.filter(|_| self.bound_aware) else {
+            self.evaluate(xs, out);
+            return;
+        };
+        if bounds.iter().all(|b| b.is_nan() || *b == f64::INFINITY) {
+            self.evaluate(xs, out);
+            return;
+        }
+        debug_assert_eq!(xs.len(), out.len() * self.problem.bounds().dim());
+        self.scratch.clear();
+        self.scratch.resize(out.len(), Evaluated::Exact(0.0));
+        self.problem
+            .cost_batch_bounded(xs, bounds, &mut self.scratch, parallel);
+        for ((o, e), &b) in out.iter_mut().zip(&self.scratch).zip(bounds) {
+            match *e {
+                Evaluated::Exact(v) => *o = if v.is_nan() { f64::INFINITY } else { v },
+                Evaluated::AtLeast(v) => {
+                    debug_assert!(v >= b, "a lower bound {v} below its bound {b}");
+                    *o = if v.is_nan() { f64::INFINITY } else { v };
+                    self.stopped += 1;
+                }
             }
         }
         self.evaluations += out.len() as u64;

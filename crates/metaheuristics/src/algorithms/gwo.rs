@@ -1,6 +1,6 @@
 //! Grey wolf optimisers: canonical GWO and the HGWO-SA reconstruction.
 
-use crate::core::{Best, Context, Population, Solver, SolverState};
+use crate::core::{Best, Context, Population, Solver, SolverState, max_bound, metropolis_bound};
 use crate::error::{Error, Result};
 use crate::problem::Bounds;
 use crate::rng::Rng;
@@ -273,10 +273,16 @@ pub struct GwoState {
     /// Current SA temperature (HGWO-SA only; 0 for GWO).
     pub temperature: f64,
     cand: Vec<f64>,
+    /// The candidates' costs (scratch of one step, not checkpointed: with bound-aware
+    /// evaluation a rejected candidate's slot holds a lower bound).
+    #[serde(skip)]
     cand_f: Vec<f64>,
     accept_u: Vec<f64>,
     order: Vec<usize>,
     rand: Vec<f64>,
+    /// Per-candidate evaluation bounds (scratch of one step).
+    #[serde(skip)]
+    bound: Vec<f64>,
 }
 
 impl SolverState for GwoState {
@@ -311,6 +317,7 @@ fn gwo_init(pop: Population, mode: LeaderMode) -> GwoState {
         accept_u: vec![0.0; n],
         order,
         rand: Vec::with_capacity(6 * n * d + 3 * d),
+        bound: vec![f64::INFINITY; n],
         pop,
     }
 }
@@ -347,7 +354,25 @@ impl Solver for Gwo {
 
     fn step(&self, s: &mut GwoState, ctx: &mut Context<'_, '_>) {
         propose(s, self.a_start, ctx);
-        ctx.eval.evaluate(&s.cand, &mut s.cand_f);
+        // Bounds: a candidate whose cost is at least F_δ changes no leader and not the
+        // best (docs/metaheuristics.md, "Bound-aware evaluation"); with greedy replacement
+        // one at least as bad as its wolf is discarded. Without greedy replacement every
+        // candidate's cost enters the population, so it is bounded only when the
+        // population's costs are not needed; the current-top-3 leaders of a non-greedy
+        // pack need every cost.
+        let n = s.pop.n;
+        let f_delta = s.leaders.f[2];
+        let population_needed = ctx.eval.population_costs_needed();
+        for i in 0..n {
+            s.bound[i] = if self.greedy {
+                max_bound(s.pop.f[i], f_delta)
+            } else if population_needed || self.leaders == LeaderMode::CurrentTop3 {
+                f64::INFINITY
+            } else {
+                f_delta
+            };
+        }
+        ctx.eval.evaluate_bounded(&s.cand, &s.bound, &mut s.cand_f);
         offer_candidates(s, self.leaders);
         replace(s, self.greedy);
         if self.leaders == LeaderMode::CurrentTop3 {
@@ -359,6 +384,9 @@ impl Solver for Gwo {
 /// The GWO proposal shared by GWO and HGWO-SA: `a = a₀(1 − t/T)`, then every wolf's move
 /// toward the three leaders into `s.cand` (clipped to the box).
 fn propose(s: &mut GwoState, a_start: f64, ctx: &mut Context<'_, '_>) {
+    // The scratch buffers are not checkpointed: restore their size after a resume.
+    s.cand_f.resize(s.pop.n, 0.0);
+    s.bound.resize(s.pop.n, f64::INFINITY);
     s.a = a_start * (1.0 - ctx.progress());
     gwo_move(
         &s.pop,
@@ -500,7 +528,19 @@ impl Solver for HgwoSa {
         if ctx.iteration > 1 {
             s.temperature *= self.cooling;
         }
-        ctx.eval.evaluate(&s.cand, &mut s.cand_f);
+        // Bounds: a candidate matters only if it is accepted or becomes a leader (or the
+        // best, which is α). Its wolf's cost is exact (only accepted, hence exact, costs
+        // enter the population), the uniform and the temperature are known: the Metropolis
+        // test rejects every cost past `metropolis_bound`, and a cost at least F_δ changes
+        // no leader (docs/metaheuristics.md, "Bound-aware evaluation").
+        let f_delta = s.leaders.f[2];
+        for i in 0..s.pop.n {
+            s.bound[i] = max_bound(
+                f_delta,
+                metropolis_bound(s.pop.f[i], s.accept_u[i], s.temperature),
+            );
+        }
+        ctx.eval.evaluate_bounded(&s.cand, &s.bound, &mut s.cand_f);
         offer_candidates(s, self.leader_mode());
         let d = s.pop.d;
         for i in 0..s.pop.n {

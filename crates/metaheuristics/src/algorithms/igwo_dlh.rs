@@ -39,7 +39,13 @@ pub struct IgwoDlhState {
     pub best: Best,
     /// `[G_1..G_N, H_1..H_N]` candidates (2N × D).
     cand: Vec<f64>,
+    /// The candidates' costs (scratch of one step, not checkpointed: with bound-aware
+    /// evaluation a discarded candidate's slot holds a lower bound).
+    #[serde(skip)]
     cand_f: Vec<f64>,
+    /// Per-candidate evaluation bounds (scratch of one step).
+    #[serde(skip)]
+    bound: Vec<f64>,
     dist: Vec<f64>,
     perm: Vec<usize>,
     nbh: Vec<usize>,
@@ -99,6 +105,7 @@ impl Solver for IgwoDlh {
             leaders: Leaders::empty(d),
             cand: vec![0.0; 2 * n * d],
             cand_f: vec![0.0; 2 * n],
+            bound: vec![f64::INFINITY; 2 * n],
             dist: vec![0.0; n * n],
             perm: (0..n).collect(),
             nbh: Vec::with_capacity(n),
@@ -146,7 +153,16 @@ impl Solver for IgwoDlh {
             }
             midpoint_repair(bounds, hi, xi);
         }
-        ctx.eval.evaluate(&s.cand, &mut s.cand_f);
+        // Bounds: both candidates of wolf i are discarded unless one beats the wolf's own
+        // (exact) cost; the better of two costs at least that bound is discarded whichever
+        // it is, so a lower bound decides as the exact cost would.
+        s.cand_f.resize(2 * n, 0.0);
+        s.bound.resize(2 * n, f64::INFINITY);
+        for i in 0..n {
+            s.bound[i] = s.pop.f[i];
+            s.bound[n + i] = s.pop.f[i];
+        }
+        ctx.eval.evaluate_bounded(&s.cand, &s.bound, &mut s.cand_f);
         for i in 0..n {
             let (fg, fh) = (s.cand_f[i], s.cand_f[n + i]);
             let w = if fg < fh { i } else { n + i };

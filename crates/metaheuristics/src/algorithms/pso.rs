@@ -91,8 +91,14 @@ pub struct PsoState {
     /// Inertia weight of the last iteration.
     pub w: f64,
     cand: Vec<f64>,
+    /// The candidates' costs (scratch of one step, not checkpointed: with bound-aware
+    /// evaluation a discarded candidate's slot may hold a lower bound).
+    #[serde(skip)]
     cand_f: Vec<f64>,
     rand: Vec<f64>,
+    /// Per-candidate evaluation bounds (scratch of one step).
+    #[serde(skip)]
+    bound: Vec<f64>,
 }
 
 impl SolverState for PsoState {
@@ -175,6 +181,7 @@ impl Solver for Pso {
             cand: vec![0.0; n * d],
             cand_f: vec![0.0; n],
             rand: vec![0.0; 2 * n * d + d],
+            bound: vec![f64::INFINITY; n],
             pop,
         }
     }
@@ -243,7 +250,24 @@ impl Solver for Pso {
                 }
             }
         }
-        ctx.eval.evaluate(&s.cand, &mut s.cand_f);
+        // Bounds: a position's cost matters for the personal best only below it (and the
+        // global best is the best personal best). Greedy moves keep the old position
+        // unless the new one is better, so their bound is the particle's own cost; without
+        // them every cost enters the population and is bounded only when the population's
+        // costs are not needed (docs/metaheuristics.md, "Bound-aware evaluation").
+        s.cand_f.resize(n, 0.0);
+        s.bound.resize(n, f64::INFINITY);
+        let population_needed = ctx.eval.population_costs_needed();
+        for i in 0..n {
+            s.bound[i] = if self.greedy {
+                s.pop.f[i].max(s.pbest.f[i])
+            } else if population_needed {
+                f64::INFINITY
+            } else {
+                s.pbest.f[i]
+            };
+        }
+        ctx.eval.evaluate_bounded(&s.cand, &s.bound, &mut s.cand_f);
         update_pbest(&mut s.pbest, &s.cand, &s.cand_f);
         if self.greedy {
             update_pbest(&mut s.pop, &s.cand, &s.cand_f);

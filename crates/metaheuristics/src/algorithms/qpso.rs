@@ -45,8 +45,14 @@ pub struct QpsoState {
     pub beta: f64,
     mbest: Vec<f64>,
     cand: Vec<f64>,
+    /// The candidates' costs (scratch of one step, not checkpointed: with bound-aware
+    /// evaluation a discarded candidate's slot may hold a lower bound).
+    #[serde(skip)]
     cand_f: Vec<f64>,
     bits: Vec<u64>,
+    /// Per-candidate evaluation bounds (scratch of one step).
+    #[serde(skip)]
+    bound: Vec<f64>,
 }
 
 impl SolverState for QpsoState {
@@ -96,6 +102,7 @@ impl Solver for Qpso {
             cand: vec![0.0; n * d],
             cand_f: vec![0.0; n],
             bits: vec![0; 2 * n * d],
+            bound: vec![f64::INFINITY; n],
             pop,
         }
     }
@@ -142,7 +149,16 @@ impl Solver for Qpso {
             }
             bounds.clip(y);
         }
-        ctx.eval.evaluate(&s.cand, &mut s.cand_f);
+        // Bounds: as PSO without greedy moves, a cost matters only below the personal best
+        // unless the population's costs are needed.
+        s.cand_f.resize(n, 0.0);
+        s.bound.resize(n, f64::INFINITY);
+        if ctx.eval.population_costs_needed() {
+            s.bound.fill(f64::INFINITY);
+        } else {
+            s.bound.copy_from_slice(&s.pbest.f);
+        }
+        ctx.eval.evaluate_bounded(&s.cand, &s.bound, &mut s.cand_f);
         s.pop.x.copy_from_slice(&s.cand);
         s.pop.f.copy_from_slice(&s.cand_f);
         update_pbest(&mut s.pbest, &s.cand, &s.cand_f);

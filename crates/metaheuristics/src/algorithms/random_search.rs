@@ -14,6 +14,9 @@ pub struct RandomSearchState {
     pub pop: Population,
     /// Best so far.
     pub best: Best,
+    /// Per-candidate evaluation bounds (scratch of one step).
+    #[serde(skip)]
+    bound: Vec<f64>,
 }
 
 impl SolverState for RandomSearchState {
@@ -38,6 +41,7 @@ impl Solver for RandomSearch {
     fn init(&self, pop: Population, _ctx: &mut Context<'_, '_>) -> RandomSearchState {
         RandomSearchState {
             best: Best::of(&pop),
+            bound: vec![f64::INFINITY; pop.n],
             pop,
         }
     }
@@ -48,7 +52,16 @@ impl Solver for RandomSearch {
         for (j, x) in s.pop.x.iter_mut().enumerate() {
             *x = ctx.rng.range(b.lower()[j % d], b.upper()[j % d]);
         }
-        ctx.eval.evaluate(&s.pop.x, &mut s.pop.f);
+        // Bound: only a sample better than the best so far matters, unless the
+        // population's costs (the last sample's) are needed.
+        let bound = if ctx.eval.population_costs_needed() {
+            f64::INFINITY
+        } else {
+            s.best.f
+        };
+        s.bound.clear();
+        s.bound.resize(s.pop.n, bound);
+        ctx.eval.evaluate_bounded(&s.pop.x, &s.bound, &mut s.pop.f);
         s.best.update(&s.pop.x, &s.pop.f, d);
     }
 }
