@@ -20,7 +20,7 @@ use super::{Study, stats_json};
 use crate::ExperimentError;
 use crate::protocol::{MpMode, StartMode};
 use crate::spec::{CaseSpec, DisturbanceOverrides};
-use crate::tuning::{TuneSettings, mean_cost, tune};
+use crate::tuning::{Progress, TuneSettings, mean_cost, tune_with};
 use auvlab_stats as st;
 use disturbances::{CurrentOverrides, Preset, UncertaintyOverrides, WaveOverrides};
 use metaheuristics::Evaluation;
@@ -191,7 +191,16 @@ impl CaseGrid {
                     warm_start: true,
                     checkpoint_every: 0,
                 };
-                let report = tune(&cases, &settings, &mut |_| {}, None, None)?;
+                // Nothing reads the population statistics: bound-aware evaluation may skip every
+                // candidate whose cost would only enter them (results bit-identical).
+                let report = tune_with(
+                    &cases,
+                    &settings,
+                    Progress::BestSoFar(&mut |_| {}),
+                    None,
+                    None,
+                    true,
+                )?;
                 Some((report.params, mean_cost(&report.runs)))
             }
             _ => None,

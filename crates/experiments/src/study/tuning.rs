@@ -24,7 +24,7 @@ use crate::ExperimentError;
 use crate::case::Case;
 use crate::controllers::TunableSpace;
 use crate::spec::CaseSpec;
-use crate::tuning::{TuneSettings, mean_cost, tune};
+use crate::tuning::{Progress, TuneSettings, mean_cost, tune_with};
 use auvlab_stats as st;
 use disturbances::Preset;
 use metaheuristics::Evaluation;
@@ -292,12 +292,15 @@ impl Grid {
             warm_start: false,
             checkpoint_every: 0,
         };
-        let report = tune(
+        // Nothing reads the population statistics: bound-aware evaluation may skip every
+        // candidate whose cost would only enter them (results bit-identical to `auvlab tune`).
+        let report = tune_with(
             std::slice::from_ref(&case),
             &settings,
-            &mut |_| {},
+            Progress::BestSoFar(&mut |_| {}),
             None,
             None,
+            true,
         )?;
         let heldout = self
             .heldout

@@ -14,7 +14,7 @@ use super::tuning::HELDOUT_SEEDS;
 use super::{Study, stats_json};
 use crate::ExperimentError;
 use crate::spec::CaseSpec;
-use crate::tuning::{TuneSettings, mean_cost, tune};
+use crate::tuning::{Progress, TuneSettings, mean_cost, tune_with};
 use auvlab_stats as st;
 use disturbances::Preset;
 use metaheuristics::Evaluation;
@@ -222,7 +222,16 @@ impl Study for VarianceStudy {
             warm_start: self.warm_start,
             checkpoint_every: 0,
         };
-        let report = tune(&cases, &settings, &mut |_| {}, None, None)?;
+        // Nothing reads the population statistics: bound-aware evaluation may skip every
+        // candidate whose cost would only enter them (results bit-identical).
+        let report = tune_with(
+            &cases,
+            &settings,
+            Progress::BestSoFar(&mut |_| {}),
+            None,
+            None,
+            true,
+        )?;
         let held = self
             .heldout_seeds
             .iter()
