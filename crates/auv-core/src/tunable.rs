@@ -82,15 +82,16 @@ impl ParamBound {
 }
 
 /// Top-level keys of a parameter file that are metadata, not parameters: written by
-/// `auvlab tune` (`cost`, `controller`, `command`, tables `settings`, `tuning`, `history`) and
-/// ignored by every controller's parameter reader.
-pub const PARAMS_FILE_METADATA_KEYS: [&str; 6] = [
+/// `auvlab tune` (`cost`, `controller`, `command`, tables `settings`, `tuning`, `history`,
+/// `provenance`) and ignored by every controller's parameter reader.
+pub const PARAMS_FILE_METADATA_KEYS: [&str; 7] = [
     "cost",
     "controller",
     "command",
     "settings",
     "tuning",
     "history",
+    "provenance",
 ];
 
 #[cfg(test)]

@@ -5,6 +5,7 @@ use crate::forms::{QuaternionForm, Vec13, VehicleState, sin_pitch};
 use crate::{DynamicsError, Remus};
 use auv_core::ControlInput;
 use auv_core::{Disturbance, Disturbed, Rk4};
+use std::ops::ControlFlow;
 
 /// Default largest |θ| a run accepts: 89.9°. Euler-angle kinematics (and every controller
 /// formulated in η) is singular at ±90° (the paper's Assumption 1).
@@ -116,6 +117,36 @@ pub fn simulate_open_loop_partial<D: Disturbance + ?Sized>(
     pitch_limit: f64,
 ) -> Result<(Vec<Sample>, Option<DynamicsError>), DynamicsError> {
     let (n, every) = timing.steps()?;
+    let mut out = Vec::with_capacity(n / every + 1);
+    let stop = simulate_open_loop_streamed(
+        model,
+        disturbance,
+        initial,
+        input,
+        timing,
+        pitch_limit,
+        |s| {
+            out.push(*s);
+            ControlFlow::Continue(())
+        },
+    )?;
+    Ok((out, stop))
+}
+
+/// As [`simulate_open_loop_partial`], but each row goes to `emit` as it is made instead of
+/// into a vector, so a run of any length takes constant memory. `emit` returning
+/// [`ControlFlow::Break`] ends the run there (its own reason: a full disk, say) with
+/// `Ok(None)`; a run that stops early returns `Ok(Some(reason))` after the last good row.
+pub fn simulate_open_loop_streamed<D: Disturbance + ?Sized>(
+    model: &Remus,
+    disturbance: &D,
+    initial: &VehicleState,
+    input: &ControlInput,
+    timing: &RunTiming,
+    pitch_limit: f64,
+    mut emit: impl FnMut(&Sample) -> ControlFlow<()>,
+) -> Result<Option<DynamicsError>, DynamicsError> {
+    let (n, every) = timing.steps()?;
     if !(pitch_limit.is_finite() && pitch_limit > 0.0 && pitch_limit < std::f64::consts::FRAC_PI_2)
     {
         return Err(DynamicsError::invalid(
@@ -130,11 +161,14 @@ pub fn simulate_open_loop_partial<D: Disturbance + ?Sized>(
     let rk4 = Rk4::new(timing.step)
         .map_err(|e| DynamicsError::invalid("step", timing.step, e.to_string()))?;
     let sin_limit = pitch_limit.sin();
-    let mut out = Vec::with_capacity(n / every + 1);
-    out.push(Sample {
+    if emit(&Sample {
         t: 0.0,
         state: *initial,
-    });
+    })
+    .is_break()
+    {
+        return Ok(None);
+    }
     let mut x: Vec13 = initial.to_quaternion_vector();
     let mut last = *initial;
     for k in 1..=n {
@@ -147,7 +181,7 @@ pub fn simulate_open_loop_partial<D: Disturbance + ?Sized>(
                 t,
                 what: "vehicle state".into(),
             };
-            return Ok((out, Some(e)));
+            return Ok(Some(e));
         }
         if sin_theta.abs() >= sin_limit {
             let s = VehicleState::from_quaternion_vector(&x, Some(&last));
@@ -156,15 +190,17 @@ pub fn simulate_open_loop_partial<D: Disturbance + ?Sized>(
                 theta_deg: s.eta[4].to_degrees(),
                 limit_deg: pitch_limit.to_degrees(),
             };
-            return Ok((out, Some(e)));
+            return Ok(Some(e));
         }
         if k % every == 0 {
             let s = VehicleState::from_quaternion_vector(&x, Some(&last));
-            out.push(Sample { t, state: s });
+            if emit(&Sample { t, state: s }).is_break() {
+                return Ok(None);
+            }
             last = s;
         }
     }
-    Ok((out, None))
+    Ok(None)
 }
 
 fn check_state(s: &VehicleState, t: f64, pitch_limit: f64) -> Result<(), DynamicsError> {

@@ -10,7 +10,7 @@ use crate::track::{LoopArgs, read_table};
 use anyhow::Context;
 use disturbances::Preset;
 use experiments::compare::{PAPER_CONTROLLERS, compare};
-use experiments::study::output::{OutputFile, check_writable, write_set};
+use experiments::study::output::{OutputFile, opt_f64, write_set};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -64,7 +64,11 @@ fn read_params(
             )));
         }
         if out
-            .insert(name.to_string(), read_table(std::path::Path::new(file))?)
+            .insert(
+                name.to_string(),
+                read_table(std::path::Path::new(file))
+                    .map_err(|e| InputError::from_display(format!("--params: {e:#}")))?,
+            )
             .is_some()
         {
             return Err(InputError::from_display(format!(
@@ -105,10 +109,17 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         .controllers
         .clone()
         .unwrap_or_else(|| PAPER_CONTROLLERS.map(String::from).to_vec());
+    if seeds.len() < 2 && names.len() > 1 {
+        return Err(InputError::from_display(format!(
+            "--seeds: {:?} is one seed; comparing controllers needs at least 2 (the \
+             statistics pair the samples)",
+            args.seeds
+        )));
+    }
     let refs: Vec<&str> = names.iter().map(String::as_str).collect();
     let spec = args.case.spec(&args.trajectory, Some(args.disturbances))?;
     let params = read_params(&args.params, &names)?;
-    check_writable(&args.out).map_err(InputError::from_display)?;
+    let _lock = crate::guard::out_dir(&args.out)?;
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = args.threads {
@@ -234,16 +245,16 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         let r = &s.record;
         csv.push_str(&format!("{},{}", r.controller, r.seed));
         for v in [
-            r.cost,
-            r.ise,
-            r.iae,
-            r.mp,
+            Some(r.cost),
+            Some(r.ise),
+            Some(r.iae),
+            Some(r.mp),
             r.peak_position_error,
             r.peak_attitude_error,
-            r.saturation_fraction,
+            Some(r.saturation_fraction),
         ] {
             csv.push(',');
-            csv.push_str(&fmt_f64(v));
+            csv.push_str(&opt_f64(v));
         }
         csv.push_str(&format!(",{},{}", r.diverged, fmt_f64(s.wall_time_s)));
         for v in [r.cost_transient, r.cost_steady, r.effort, r.chattering] {

@@ -15,6 +15,7 @@ macro_rules! say {
 }
 
 mod compare;
+mod guard;
 mod optimize;
 mod scenario;
 mod simulate;

@@ -1,7 +1,9 @@
 //! `auvlab optimize`: seeded multi-run studies of a metaheuristic on a benchmark function.
 //!
 //! The work is done by [`metaheuristics::study`]; this module parses, prints a summary
-//! and writes the JSON report atomically.
+//! and writes the JSON report atomically, with its `provenance` (program, version, git
+//! revision, command line; the resolved settings are the report's `params` and `config`).
+//! A non-finite cost is never printed or written: the run fails naming it.
 
 use anyhow::Context;
 use metaheuristics::benchmarks::Benchmark;
@@ -46,10 +48,14 @@ pub struct OptimizeArgs {
     /// Worker threads (runs are spread over them; results do not depend on it).
     #[arg(long, short = 'j')]
     pub threads: Option<usize>,
-    /// Write the JSON report here (atomically).
+    /// Write the JSON report here (atomically; checked for writing before the runs start).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
+
+/// Largest dimension at which Schwefel 2.22's product stays finite on its domain
+/// (10^308 < f64::MAX < 10^309).
+const SCHWEFEL222_MAX_DIM: usize = 308;
 
 /// Runs `auvlab optimize`.
 pub fn run(args: OptimizeArgs) -> anyhow::Result<()> {
@@ -66,6 +72,34 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<()> {
         ),
     };
     let params = algorithm.configure(params.as_ref()).map_err(input)?;
+    let base = problem
+        .name()
+        .trim_start_matches("shifted-")
+        .trim_start_matches("rotated-");
+    if base == "schwefel222" && args.dim > SCHWEFEL222_MAX_DIM {
+        return Err(input(format!(
+            "--dim: {} is above {SCHWEFEL222_MAX_DIM} for schwefel222, whose product term \
+             prod |x_i| over [-10, 10]^D overflows a 64-bit float (1.8e308) there",
+            args.dim
+        )));
+    }
+    if args.pop == 0 || args.runs == 0 {
+        return Err(input(format!(
+            "--pop and --runs must be at least 1 (got --pop {}, --runs {})",
+            args.pop, args.runs
+        )));
+    }
+    // Every algorithm keeps at least the population's positions and one more copy of them.
+    crate::guard::room_in_memory(
+        &format!("a population of {} in {} dimensions", args.pop, args.dim),
+        2.0 * 8.0 * args.pop as f64 * args.dim as f64,
+        "--pop",
+    )?;
+    let _lock = args
+        .out
+        .as_deref()
+        .map(crate::guard::out_file)
+        .transpose()?;
     let budget = match args.evals {
         Some(e) => Budget::Evaluations(e),
         None => Budget::Iterations(args.iters),
@@ -80,6 +114,22 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<()> {
     };
     let report =
         run_study(&problem, problem.name(), algorithm.name(), params, &config).map_err(input)?;
+    let finite = |r: &metaheuristics::study::RunRecord| {
+        r.best_cost.is_finite()
+            && r.history.iter().all(|c| c.is_finite())
+            && r.best_position.iter().all(|x| x.is_finite())
+    };
+    if let Some(r) = report.runs.iter().find(|r| !finite(r)) {
+        anyhow::bail!(
+            "run {} (seed {}) met a non-finite cost (best {}): {} is not representable in \
+             64-bit floats at D = {}; nothing was written",
+            r.run,
+            r.seed,
+            r.best_cost,
+            report.function,
+            report.dim
+        );
+    }
     let s = &report.summary;
     let evals = report.runs.first().map_or(0, |r| r.evaluations);
     say!(
@@ -99,7 +149,11 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<()> {
     say!("  worst  {:.6e}", s.worst);
     say!("  wall   {:.3} ms/run", 1e3 * s.mean_wall_s);
     if let Some(path) = &args.out {
-        let json = serde_json::to_vec_pretty(&report)?;
+        let mut value = serde_json::to_value(&report)?;
+        if let Some(obj) = value.as_object_mut() {
+            obj.insert("provenance".into(), crate::guard::provenance());
+        }
+        let json = serde_json::to_vec_pretty(&value)?;
         crate::simulate::write_atomically(path, &json)
             .with_context(|| format!("cannot write {}", path.display()))?;
         say!("  report {}", path.display());

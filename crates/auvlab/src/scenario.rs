@@ -111,7 +111,7 @@ impl ScenarioFile {
     /// Reads a scenario file.
     pub fn read(path: &Path) -> Result<Self, String> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read scenario {}: {e}", path.display()))?;
+            .map_err(|e| format!("--scenario: cannot read {}: {e}", path.display()))?;
         Self::parse(&text, &path.display().to_string())
     }
 

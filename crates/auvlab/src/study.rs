@@ -6,6 +6,7 @@ use crate::InputError;
 use anyhow::Context;
 use disturbances::Preset;
 use experiments::CaseSpec;
+use experiments::study::output::check_writable;
 use experiments::study::sensitivity::{Retune, RobustnessStudy, SensitivityStudy, Sweeps};
 use experiments::study::table2::{PAPER_CONTROLLERS, PAPER_SAMPLES, Table2Study};
 use experiments::study::tracking::TrackingStudy;
@@ -414,6 +415,17 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
             let samples = args
                 .samples
                 .unwrap_or(if args.quick { PAPER_SAMPLES } else { 30 });
+            let n_controllers = args
+                .controllers
+                .as_ref()
+                .map_or(PAPER_CONTROLLERS.len(), Vec::len);
+            if samples == 0 || (samples < 2 && n_controllers > 1) {
+                return Err(input(format!(
+                    "--samples must be at least {} (got {samples}): the paired statistics of \
+                     several controllers need two samples",
+                    if n_controllers > 1 { 2 } else { 1 }
+                )));
+            }
             AnyStudy::Table2(
                 Table2Study::new(
                     args.controllers
@@ -520,6 +532,8 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
 pub fn run(args: StudyArgs) -> anyhow::Result<()> {
     let shard = shard_of(&args)?;
     let study = build(&args)?;
+    // (The executor takes the folder's lock itself.)
+    check_writable(&args.out).map_err(|e| input(format!("--out: {e}")))?;
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = args
@@ -621,6 +635,7 @@ fn report(name: &str, out: &std::path::Path, o: &Outcome) {
 /// Runs `auvlab merge`.
 pub fn run_merge(args: MergeArgs) -> anyhow::Result<()> {
     let (name, config) = manifest_of(&args.shards[0]).map_err(input)?;
+    check_writable(&args.out).map_err(|e| input(format!("--out: {e}")))?;
     let study = AnyStudy::from_config(&name, &config).map_err(input)?;
     let p = provenance();
     let o = match &study {

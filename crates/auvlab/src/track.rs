@@ -1,24 +1,30 @@
 //! `auvlab track`: a controller tracking one of the paper's references in closed loop.
 //!
 //! Writes `DIR/trajectory.csv` (one row per step: t, η_d, η, ν, τ, saturated) and
-//! `DIR/summary.json` (settings and every metric: the cost of eq. 58, ISE, IAE, Mp, effort,
-//! chattering, RMS and peak errors after 5 s, saturation fraction, divergence), both
-//! atomically, and prints a short summary. Definitions: `docs/experiments.md`.
+//! `DIR/summary.json` (provenance, settings and every metric: the cost of eq. 58, ISE, IAE,
+//! Mp, effort, chattering, RMS and peak errors after 5 s — `null` when the run has no
+//! sample after 5 s —, saturation fraction, divergence) as a set (both new or both as they
+//! were), and prints a short summary. The trajectory streams to disk as the loop runs, so a
+//! run of any length takes constant memory. Definitions: `docs/experiments.md`.
 
 use crate::InputError;
-use crate::simulate::{fmt_f64, write_atomically};
+use crate::simulate::fmt_f64;
 use anyhow::Context;
 use auv_core::{DOF_NAMES, Tau};
 use auv_dynamics::Remus;
 use disturbances::Preset;
 use experiments::closed_loop::DEFAULT_STEP;
+use experiments::closed_loop::Observer;
 use experiments::controllers;
 use experiments::reference::DEFAULT_PREFILTER_TAU;
+use experiments::study::output::{OutputFile, SetWriter};
 use experiments::{
     Case, CaseSpec, DisturbanceSampling, ExperimentError, MpMode, Protocol, RunResult, StartMode,
-    TraceRecorder, Trajectory,
+    TraceRecorder, TraceRow, Trajectory,
 };
+use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Disturbance sampling on the command line.
@@ -45,15 +51,20 @@ pub struct TrackArgs {
     /// plant is the nominal vehicle.
     #[arg(long, value_name = "PRESET")]
     pub disturbances: Option<Preset>,
-    /// Disturbance seed.
-    #[arg(long, value_name = "N", default_value_t = 0)]
-    pub seed: u64,
+    /// Disturbance seed (and qpso-mpc's swarm); default 0. Without --disturbances it changes
+    /// nothing for the deterministic controllers (a warning says so).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
     /// Controller parameters (TOML table; ctc: `omega = 5.0`). Default: the controller's.
     #[arg(long, value_name = "FILE.toml")]
     pub params: Option<PathBuf>,
-    /// Output directory for trajectory.csv and summary.json.
+    /// Output directory for trajectory.csv and summary.json (created; locked while the run
+    /// writes it).
     #[arg(long, value_name = "DIR", default_value = ".")]
     pub out: PathBuf,
+    /// No progress bar (shown for long runs only, on a terminal).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
     /// Vehicle, step, duration, force limits and sampling of the loop.
     #[command(flatten)]
     pub case: LoopArgs,
@@ -72,7 +83,7 @@ pub struct LoopArgs {
     #[arg(long, value_name = "NAME|FILE.toml", default_value = DEFAULT_VEHICLE)]
     pub vehicle: String,
     /// Integration step (s); also the control period unless --control-period is given.
-    #[arg(long, value_name = "S", default_value_t = DEFAULT_STEP)]
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_STEP, allow_negative_numbers = true)]
     pub step: f64,
     /// Control period (s), a positive whole multiple of --step: the controller runs every
     /// control period and its output is held in between. Default: the step.
@@ -91,11 +102,16 @@ pub struct LoopArgs {
     #[arg(long, value_name = "MODE", default_value = "offset", value_parser = mp_parser())]
     pub mp: MpMode,
     /// Duration (s). Default: the trajectory's (20 s; spiral one lap, 52.36 s).
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Per-axis force limits X,Y,Z,K,M,N (N, N m; "inf" for none).
     /// Default: 300,8000,1000,10,200,200.
-    #[arg(long, value_name = "X,Y,Z,K,M,N", value_delimiter = ',')]
+    #[arg(
+        long,
+        value_name = "X,Y,Z,K,M,N",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
     pub tau_max: Option<Vec<f64>>,
     /// Disturbance sampling within a step.
     #[arg(long, value_enum, default_value_t = SamplingArg::Held)]
@@ -154,6 +170,8 @@ struct Settings<'a> {
 
 #[derive(Debug, Serialize)]
 struct Summary<'a> {
+    /// Program, version, git revision and command line.
+    provenance: serde_json::Value,
     #[serde(flatten)]
     settings: Settings<'a>,
     #[serde(flatten)]
@@ -218,6 +236,14 @@ impl LoopArgs {
         let tau_max = match self.tau_max.as_deref() {
             None => None,
             Some(v) if v.len() == 6 => {
+                for (axis, x) in ["X", "Y", "Z", "K", "M", "N"].iter().zip(v) {
+                    if x.is_nan() || *x <= 0.0 {
+                        return Err(InputError::from_display(format!(
+                            "--tau-max: the {axis} limit is {x}; every limit must be > 0 \
+                             (N or N m; inf for none)"
+                        )));
+                    }
+                }
                 CaseSpec::limits_from(&Tau::from_iterator(v.iter().copied()))
             }
             Some(v) => {
@@ -260,27 +286,198 @@ pub(crate) fn build_case(
         .map_err(input_error)
 }
 
+/// Bytes per row of trajectory.csv, for the disk-space check (measured: 440-470).
+const TRACE_ROW_BYTES: f64 = 470.0;
+/// Runs longer than this many rows draw a progress bar.
+const BAR_ROWS: usize = 200_000;
+
+/// One row of trajectory.csv, exactly as [`TraceRecorder::to_csv`] writes it (tested).
+fn trace_row(out: &mut String, r: &TraceRow) {
+    out.push_str(&fmt_f64((r.t * 1e9).round() / 1e9));
+    let values = r
+        .reference
+        .eta
+        .iter()
+        .chain(r.state.eta.iter())
+        .chain(r.state.nu.iter())
+        .chain(r.tau.iter());
+    for v in values {
+        out.push(',');
+        out.push_str(&fmt_f64(*v));
+    }
+    out.push_str(if r.saturated { ",1\n" } else { ",0\n" });
+}
+
+/// Streams trajectory.csv as the loop runs (constant memory); the first write error stops
+/// the writing and is reported after the run.
+struct TraceWriter<W: Write> {
+    out: W,
+    line: String,
+    error: Option<std::io::Error>,
+    rows: u64,
+    bar: ProgressBar,
+}
+
+impl<W: Write> Observer for TraceWriter<W> {
+    fn observe(&mut self, row: &TraceRow) {
+        if self.error.is_some() {
+            return;
+        }
+        self.line.clear();
+        trace_row(&mut self.line, row);
+        if let Err(e) = self.out.write_all(self.line.as_bytes()) {
+            self.error = Some(e);
+        }
+        self.rows += 1;
+        if self.rows.is_multiple_of(65_536) {
+            self.bar.set_position(self.rows);
+        }
+    }
+}
+
+/// Warns when the parameter file was made by `auvlab tune` on other settings than this run
+/// (its `cost` then does not apply), naming each differing setting.
+fn warn_tuned_elsewhere(file: &Path, table: &toml::Table, here: &[(&str, toml::Value)]) {
+    let Some(toml::Value::Table(tuned)) = table.get("settings") else {
+        return;
+    };
+    let mut differ = Vec::new();
+    for (key, value) in here {
+        let Some(theirs) = tuned.get(*key) else {
+            continue;
+        };
+        let same = match (key, theirs, value) {
+            (_, toml::Value::Float(a), toml::Value::Float(b)) => a.to_bits() == b.to_bits(),
+            (_, toml::Value::Array(a), toml::Value::Array(b)) => {
+                a.len() == b.len()
+                    && a.iter().zip(b).all(|(x, y)| match (x, y) {
+                        (toml::Value::Float(x), toml::Value::Float(y)) => {
+                            x.to_bits() == y.to_bits()
+                        }
+                        _ => x == y,
+                    })
+            }
+            _ => theirs == value,
+        };
+        let seed_in_list = *key == "seed"
+            && tuned
+                .get("seeds")
+                .and_then(toml::Value::as_array)
+                .is_some_and(|l| l.contains(value));
+        if !same && !seed_in_list {
+            differ.push(format!("{key} = {theirs} (this run: {value})"));
+        }
+    }
+    if !differ.is_empty() {
+        eprintln!(
+            "warning: {} was tuned with other settings than this run: {}; its recorded cost \
+             does not apply here (the parameters are used as they are)",
+            file.display(),
+            differ.join(", ")
+        );
+    }
+}
+
 /// Runs `auvlab track`.
 pub fn run(args: TrackArgs) -> anyhow::Result<()> {
-    let case = build_case(&args.trajectory, args.disturbances, args.seed, &args.case)?;
+    let seed = args.seed.unwrap_or(0);
+    let case = build_case(&args.trajectory, args.disturbances, seed, &args.case)?;
     let params = args.params.as_deref().map(read_table).transpose()?;
     let mut controller = case
         .controller(&args.controller, params.as_ref())
         .map_err(InputError::from_display)?;
-    let mut trace = TraceRecorder::default();
+    if let Some(s) = args.seed
+        && args.disturbances.is_none()
+        && !controllers::STOCHASTIC_CONTROLLERS.contains(&args.controller.as_str())
+    {
+        eprintln!(
+            "warning: --seed {s} changes nothing: without --disturbances no disturbance acts \
+             and {} is deterministic (the seed drives the disturbance realisation and \
+             qpso-mpc's swarm)",
+            args.controller
+        );
+    }
+    let (trajectory, settings, tau_max) = (&case.reference, &case.settings, case.tau_max);
+    let preset = args.disturbances.unwrap_or(Preset::None);
+    let prefilter_tau = trajectory.prefilter().tau();
+    if let (Some(file), Some(table)) = (&args.params, &params) {
+        use toml::Value as V;
+        warn_tuned_elsewhere(
+            file,
+            table,
+            &[
+                ("trajectory", V::String(args.trajectory.clone())),
+                ("disturbances", V::String(preset.name().into())),
+                ("seed", V::Integer(seed as i64)),
+                ("step", V::Float(settings.step)),
+                ("duration", V::Float(settings.duration)),
+                (
+                    "tau_max",
+                    V::Array(tau_max.iter().map(|&t| V::Float(t)).collect()),
+                ),
+                ("vehicle", V::String(args.case.vehicle.clone())),
+                ("prefilter", V::Float(prefilter_tau)),
+                ("start", V::String(args.case.start.name().into())),
+                ("mp", V::String(settings.mp.name().into())),
+                ("control_period", V::Float(settings.control_period())),
+            ],
+        );
+    }
+
+    // The output is checked, locked and known to fit before the loop starts.
+    let rows = case.settings.steps().map_err(input_error)? + 1;
+    let _lock = crate::guard::out_dir(&args.out)?;
+    crate::guard::room_on_disk(
+        &args.out,
+        &format!("trajectory.csv ({rows} rows)"),
+        rows as f64 * TRACE_ROW_BYTES,
+        "--duration",
+    )?;
+    let mut set = SetWriter::begin(&args.out).map_err(InputError::from_display)?;
+    let csv_path = args.out.join("trajectory.csv");
+    let json_path = args.out.join("summary.json");
+    let mut file = set.create("trajectory.csv")?;
+    writeln!(file, "{}", TraceRecorder::HEADER)
+        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    let bar = if args.quiet || rows < BAR_ROWS {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(rows as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:30} {percent} % of {len} steps (eta {eta})",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
+    );
+    let mut trace = TraceWriter {
+        out: file,
+        line: String::with_capacity(512),
+        error: None,
+        rows: 0,
+        bar,
+    };
     let result = case
         .run(controller.as_mut(), &mut trace)
         .map_err(InputError::from_display)?;
-    let (trajectory, settings, tau_max) = (&case.reference, &case.settings, case.tau_max);
-    let preset = args.disturbances.unwrap_or(Preset::None);
+    trace.bar.finish_and_clear();
+    if let Some(e) = trace.error {
+        anyhow::bail!(
+            "cannot write {}: {e}; nothing in {} was replaced",
+            csv_path.display(),
+            args.out.display()
+        );
+    }
+    set.close(trace.out)?;
 
-    let prefilter_tau = trajectory.prefilter().tau();
     let summary = Summary {
+        provenance: crate::guard::provenance(),
         settings: Settings {
             controller: &args.controller,
             trajectory: &args.trajectory,
             disturbances: preset.name(),
-            seed: args.seed,
+            seed,
             step: settings.step,
             duration: settings.duration,
             tau_max: std::array::from_fn(|j| tau_max[j]),
@@ -305,12 +502,8 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
         result: &result,
     };
     let json = serde_json::to_string_pretty(&summary)?;
-    let csv_path = args.out.join("trajectory.csv");
-    let json_path = args.out.join("summary.json");
-    write_atomically(&csv_path, trace.to_csv(fmt_f64).as_bytes())
-        .with_context(|| format!("cannot write {}", csv_path.display()))?;
-    write_atomically(&json_path, json.as_bytes())
-        .with_context(|| format!("cannot write {}", json_path.display()))?;
+    set.add(&OutputFile::text("summary.json", json))?;
+    set.commit()?;
 
     let m = &result.metrics;
     say!(
@@ -318,7 +511,7 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
         args.controller,
         args.trajectory,
         preset.name(),
-        args.seed,
+        seed,
         m.cost,
         m.ise,
         m.iae,
@@ -341,15 +534,16 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
         m.cost_transient,
         m.cost_steady
     );
+    let absent = || format!("n/a (no sample after {} s)", m.settle_time);
     say!(
         "  rms error after {} s: {}",
         m.settle_time,
-        per_dof(&m.rms_error)
+        m.rms_error.as_ref().map_or_else(absent, per_dof)
     );
     say!(
         "  peak error after {} s: {}",
         m.settle_time,
-        per_dof(&m.peak_error)
+        m.peak_error.as_ref().map_or_else(absent, per_dof)
     );
     say!(
         "  effort {:.4e}, chattering {:.4e}, saturated {:.1} % of steps",
@@ -367,4 +561,23 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn streamed_rows_are_the_recorders_csv() {
+        let case = Case::standard("paper", Some(Preset::Paper), 3).unwrap();
+        let mut c = case.controller("anfsmc", None).unwrap();
+        let mut rec = TraceRecorder::default();
+        case.run(c.as_mut(), &mut rec).unwrap();
+        let mut streamed = format!("{}\n", TraceRecorder::HEADER);
+        for r in &rec.rows {
+            trace_row(&mut streamed, r);
+        }
+        assert_eq!(streamed, rec.to_csv(fmt_f64));
+        assert!(rec.rows.iter().any(|r| r.saturated));
+    }
 }

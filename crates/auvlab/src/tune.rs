@@ -2,12 +2,16 @@
 //! cost of eq. (58) (`experiments::tuning`), with an indicatif progress bar, resumable
 //! checkpoints, and an output file that `auvlab track --params` reads.
 //!
+//! The output is checked for writing and locked (`.FILE.toml.lock` beside it: a second
+//! `tune` into the same file is refused) before the optimisation starts.
+//!
 //! The output TOML holds the metadata keys `controller`, `command` (the exact command line)
 //! and `cost` (the closed-loop cost of the written parameters, re-evaluated through the same
 //! path as `auvlab track`, so `track --params FILE` with the same trajectory, disturbances,
 //! seed and loop flags (vehicle, step, duration, limits, sampling, protocol) reports exactly
-//! this number), every parameter by name, and the tables `settings` (those flags' values),
-//! `tuning` and `history` (best-so-far cost per iteration).
+//! this number), every parameter by name, and the tables `provenance` (program, version,
+//! git revision, command line), `settings` (those flags' values), `tuning` and `history`
+//! (best-so-far cost per iteration).
 
 use crate::InputError;
 use crate::simulate::write_atomically;
@@ -126,6 +130,21 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         .map(serde_json::from_str::<serde_json::Value>)
         .transpose()
         .map_err(|e| InputError::from_display(format!("--algorithm-params: not JSON: {e}")))?;
+    if args.pop == 0 {
+        return Err(InputError::from_display("--pop must be at least 1 (got 0)"));
+    }
+    let dim = experiments::TunableSpace::of(&args.controller)
+        .map_err(InputError::from_display)?
+        .names
+        .len();
+    // The optimiser keeps the population's positions and at least one more copy.
+    crate::guard::room_in_memory(
+        &format!("a population of {} vectors of {dim} parameters", args.pop),
+        2.0 * 8.0 * args.pop as f64 * dim as f64,
+        "--pop",
+    )?;
+    // Nothing is computed before the output is known to be writable and ours alone.
+    let _lock = crate::guard::out_file(&args.out)?;
     let case_seeds = match &args.case_seeds {
         Some(s) => crate::compare::parse_seeds(s)
             .map_err(|e| InputError::from_display(format!("--case-seeds: {e}")))?,
@@ -224,8 +243,17 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         if let Err(e) = serde_json::to_vec(&v)
             .map_err(anyhow::Error::from)
             .and_then(|b| write_atomically(&cp_path, &b).map_err(anyhow::Error::from))
+            && cp_error.is_none()
         {
-            cp_error.get_or_insert(e);
+            // Said at once, not after hours of tuning.
+            bar.suspend(|| {
+                eprintln!(
+                    "warning: the checkpoint {} could not be written ({e:#}); the run goes \
+                     on but cannot resume from here",
+                    cp_path.display()
+                )
+            });
+            cp_error = Some(e);
         }
     };
     let report = pool
@@ -240,13 +268,22 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         })
         .map_err(InputError::from_display)?;
     bar.finish_and_clear();
-    if let Some(e) = cp_error {
-        eprintln!("warning: a checkpoint could not be written: {e:#}");
-    }
 
     let text = render(&args, case, &case_seeds, &settings, &report)?;
-    write_atomically(&args.out, text.as_bytes())
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    write_atomically(&args.out, text.as_bytes()).with_context(|| {
+        format!(
+            "cannot write {}{}",
+            args.out.display(),
+            if cp_path.exists() {
+                format!(
+                    " (the last checkpoint, {}, is kept: the same command resumes from it)",
+                    cp_path.display()
+                )
+            } else {
+                String::new()
+            }
+        )
+    })?;
     let _ = std::fs::remove_file(&cp_path);
     let o = &report.optimiser;
     say!(
@@ -367,7 +404,19 @@ fn render(
         "best_cost".into(),
         Value::Array(o.history.iter().map(|&c| Value::Float(c)).collect()),
     );
-    for (name, table) in [("settings", s), ("tuning", t), ("history", h)] {
+    let p = crate::study::provenance();
+    let mut prov = toml::Table::new();
+    prov.insert("program".into(), Value::String(p.program));
+    if let Some(r) = p.git_revision {
+        prov.insert("git_revision".into(), Value::String(r));
+    }
+    prov.insert("command".into(), Value::String(p.command));
+    for (name, table) in [
+        ("provenance", prov),
+        ("settings", s),
+        ("tuning", t),
+        ("history", h),
+    ] {
         out.push_str(&format!("\n[{name}]\n"));
         out.push_str(&toml::to_string(&table)?);
     }

@@ -191,7 +191,7 @@ fn tune_records_the_protocol_and_keys_its_checkpoint_on_it() {
     let dir = tmp("tune");
     let out = dir.join("p.toml");
     let o = out.to_str().unwrap();
-    let tune = |extra: &[&str]| {
+    let args = |duration: &'static str, extra: &[&'static str]| {
         let mut a = vec![
             "tune",
             "-q",
@@ -204,15 +204,15 @@ fn tune_records_the_protocol_and_keys_its_checkpoint_on_it() {
             "--iters",
             "2",
             "--duration",
-            "1",
+            duration,
             "--checkpoint-every",
             "1",
-            "--out",
-            o,
         ];
         a.extend(extra);
-        auvlab().args(&a).output().unwrap()
+        a.extend(["--out", o]);
+        a
     };
+    let tune = |extra: &[&'static str]| auvlab().args(args("1", extra)).output().unwrap();
     let flags = [
         "--prefilter",
         "0",
@@ -235,13 +235,23 @@ fn tune_records_the_protocol_and_keys_its_checkpoint_on_it() {
     assert_eq!(s["control_period"].as_float(), Some(0.02));
     assert_eq!(s["vehicle"].as_str(), Some("prestero-yvv131"));
 
-    // Leave a checkpoint behind: the output path is a directory, so the final write fails
-    // after the checkpoints were written.
+    // Leave a checkpoint behind: a default run, slow enough (2000-s loops) to be killed
+    // after its first checkpoint and before it ends.
     std::fs::remove_file(&out).unwrap();
-    std::fs::create_dir(&out).unwrap();
     let cp = dir.join("p.toml.checkpoint.json");
-    let r = tune(&[]);
-    assert_eq!(r.status.code(), Some(1));
+    let mut child = auvlab().args(args("2000", &[])).spawn().unwrap();
+    let clock = std::time::Instant::now();
+    while !cp.exists() {
+        assert!(clock.elapsed().as_secs() < 120, "no checkpoint was written");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the tune ended before it was killed"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!out.exists(), "the tune ended before it was killed");
     let key: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&cp).unwrap()).unwrap();
     // A default run's key has no protocol entries (that of a run before they existed).
@@ -249,7 +259,7 @@ fn tune_records_the_protocol_and_keys_its_checkpoint_on_it() {
         assert!(key["key"].get(k).is_none(), "{k}");
     }
     assert_eq!(key["key"]["vehicle"], serde_json::Value::Null);
-    std::fs::remove_dir(&out).unwrap();
+    let slow = |extra: &[&'static str]| auvlab().args(args("2000", extra)).output().unwrap();
     // Another value of any option is refused…
     for other in [
         &["--prefilter", "0"][..],
@@ -258,12 +268,12 @@ fn tune_records_the_protocol_and_keys_its_checkpoint_on_it() {
         &["--control-period", "0.02"],
         &["--vehicle", "prestero-yvv131"],
     ] {
-        let r = tune(other);
+        let r = slow(other);
         assert_eq!(r.status.code(), Some(2), "{other:?}");
         assert!(String::from_utf8_lossy(&r.stderr).contains("--fresh"));
     }
     // …the defaults given explicitly resume it.
-    let r = tune(&[
+    let r = slow(&[
         "--prefilter",
         "0.5",
         "--mp",

@@ -627,3 +627,161 @@ fn robustness_points_at_the_preset_values_equal_the_preset_and_variance_runs_rep
     );
     let _ = std::fs::remove_dir_all(&base);
 }
+
+fn manifest(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn slurm_array_variables_choose_the_shard_and_the_script_chains_the_merge() {
+    let base = tmp("slurm");
+    let study = [
+        "study",
+        "table2",
+        "--quick",
+        "--controllers",
+        "ans,anfsmc",
+        "--samples",
+        "2",
+        "--quiet",
+    ];
+    // An array task as Slurm starts it: no --shard flags, the shard from the environment.
+    let env_run = |out: &Path, vars: &[(&str, &str)]| {
+        let mut c = auvlab();
+        c.args(study).arg("--out").arg(out);
+        for v in [
+            "SLURM_ARRAY_TASK_ID",
+            "SLURM_ARRAY_TASK_COUNT",
+            "SLURM_ARRAY_TASK_MIN",
+            "SLURM_ARRAY_TASK_MAX",
+            "SLURM_CPUS_PER_TASK",
+        ] {
+            c.env_remove(v);
+        }
+        c.envs(vars.iter().copied());
+        c.output().unwrap()
+    };
+    let a = base.join("a");
+    let o = env_run(
+        &a,
+        &[
+            ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+            ("SLURM_CPUS_PER_TASK", "1"),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m = manifest(&a);
+    assert_eq!(
+        (m["shard"]["index"].as_u64(), m["shard"]["count"].as_u64()),
+        (Some(1), Some(3))
+    );
+    // 4 runs (2 controllers x 2 samples); shard 1 of 3 holds run 1 only.
+    assert_eq!(m["runs_done"].as_u64(), Some(1));
+    // MIN/MAX instead of COUNT (an array 4-6: task 6 is shard 2 of 3).
+    let b = base.join("b");
+    let o = env_run(
+        &b,
+        &[
+            ("SLURM_ARRAY_TASK_ID", "6"),
+            ("SLURM_ARRAY_TASK_MIN", "4"),
+            ("SLURM_ARRAY_TASK_MAX", "6"),
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m = manifest(&b);
+    assert_eq!(
+        (m["shard"]["index"].as_u64(), m["shard"]["count"].as_u64()),
+        (Some(2), Some(3))
+    );
+    // Shard 0 by flag, then the merge equals a single-process run.
+    let c = base.join("c");
+    ok(&[
+        &study[..],
+        &[
+            "--shard",
+            "0",
+            "--shards",
+            "3",
+            "--out",
+            c.to_str().unwrap(),
+        ],
+    ]
+    .concat());
+    let merged = base.join("merged");
+    ok(&[
+        "merge",
+        "--out",
+        merged.to_str().unwrap(),
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        c.to_str().unwrap(),
+    ]);
+    let single = base.join("single");
+    ok(&[&study[..], &["--out", single.to_str().unwrap()]].concat());
+    assert_same(&merged, &single);
+    // Bad variables are input errors naming them.
+    let o = env_run(
+        &base.join("d"),
+        &[
+            ("SLURM_ARRAY_TASK_ID", "x"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("SLURM_ARRAY_TASK_ID"));
+    let o = env_run(
+        &base.join("d"),
+        &[
+            ("SLURM_ARRAY_TASK_ID", "3"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2));
+
+    // The driver script: an array 0..K-1 of the study's own flags, each task writing
+    // OUT/shard-$ID, and a merge after all of them succeeded.
+    let script = ok(&[
+        "slurm-script",
+        "table2",
+        "--quick",
+        "--controllers",
+        "ans,anfsmc",
+        "--shards",
+        "4",
+        "--cpus",
+        "3",
+        "--partition",
+        "short",
+        "--time",
+        "01:00:00",
+        "--binary",
+        "/opt/auvlab",
+        "--out",
+        "/scratch/t2",
+    ]);
+    assert!(script.starts_with("#!/usr/bin/env bash\n"), "{script}");
+    for needle in [
+        "set -euo pipefail",
+        "OUT=/scratch/t2",
+        "--array=0-3",
+        "--cpus-per-task=3",
+        "--time=01:00:00",
+        "--partition=short",
+        "--wrap=\"/opt/auvlab study table2 --quick --controllers ans,anfsmc --shards 4 --out $OUT/shard-\\$SLURM_ARRAY_TASK_ID\"",
+        "--dependency=afterok:$array",
+        "/opt/auvlab merge --out $OUT/merged",
+        "$(seq 0 3)",
+    ] {
+        assert!(script.contains(needle), "{needle:?} is not in\n{script}");
+    }
+    // The script is valid shell.
+    let check = Command::new("bash")
+        .arg("-n")
+        .arg("-c")
+        .arg(&script)
+        .status()
+        .unwrap();
+    assert!(check.success());
+    let _ = std::fs::remove_dir_all(&base);
+}

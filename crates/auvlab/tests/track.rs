@@ -170,7 +170,7 @@ fn bad_input_exits_2_with_the_allowed_names() {
                 "--tau-max",
                 "1,1,1,1,0,1",
             ],
-            vec!["tau_max[4]"],
+            vec!["--tau-max", "M limit is 0"],
         ),
         (
             vec![

@@ -76,8 +76,18 @@ fn main() {
             costs.push(r.cost());
             div += r.diverged as usize;
             let m = &r.metrics;
-            pos = pos.max(m.peak_error[..3].iter().cloned().fold(0.0, f64::max));
-            att = att.max(m.peak_error[3..].iter().cloned().fold(0.0, f64::max));
+            pos = pos.max(
+                m.peak_error.unwrap()[..3]
+                    .iter()
+                    .cloned()
+                    .fold(0.0, f64::max),
+            );
+            att = att.max(
+                m.peak_error.unwrap()[3..]
+                    .iter()
+                    .cloned()
+                    .fold(0.0, f64::max),
+            );
             chat += m.chattering / seeds as f64;
         }
         let n = costs.len() as f64;

@@ -87,8 +87,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     m.cost,
                     r.diverged,
                     m.saturation_fraction,
-                    fmt6(&m.rms_error, cm_deg),
-                    fmt6(&m.peak_error, cm_deg),
+                    fmt6(&m.rms_error.unwrap(), cm_deg),
+                    fmt6(&m.peak_error.unwrap(), cm_deg),
                     fmt6(&m.tau_peak, one)
                 );
             }

@@ -166,7 +166,7 @@ mod tests {
         // Not the paper's case: none of its numbers are shown.
         assert_eq!(c.summary[0].paper_mean, None);
         let paper = CaseSpec::standard("paper", Some(Preset::Paper));
-        let e = compare(&["ans", "pid"], BTreeMap::new(), &paper, &[1])
+        let e = compare(&["ans", "pid"], BTreeMap::new(), &paper, &[1, 2])
             .unwrap_err()
             .to_string();
         assert!(e.contains("pid"), "{e}");
@@ -175,9 +175,14 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("twice"), "{e}");
-        let e = compare(&["ans", "ans"], BTreeMap::new(), &paper, &[1])
+        let e = compare(&["ans", "ans"], BTreeMap::new(), &paper, &[1, 2])
             .unwrap_err()
             .to_string();
         assert!(e.contains("twice"), "{e}");
+        // Two controllers on one sample: the paired statistics are impossible, said up front.
+        let e = compare(&["ans", "anfsmc"], BTreeMap::new(), &paper, &[1])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("at least 2 samples"), "{e}");
     }
 }

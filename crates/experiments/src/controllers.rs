@@ -138,6 +138,10 @@ pub fn build(
     build_seeded(name, params, nominal, step, tau_max, 0)
 }
 
+/// The controllers that draw random numbers (their stream is seeded by [`build_seeded`]'s
+/// `seed`); every other controller is deterministic.
+pub const STOCHASTIC_CONTROLLERS: [&str; 1] = ["qpso-mpc"];
+
 /// As [`build`], with the `seed` of a stochastic controller (QPSO-MPC's swarm; ignored by
 /// the deterministic controllers). `auvlab track --seed N` passes the run's seed.
 ///

@@ -84,10 +84,11 @@ pub struct Metrics {
     pub chattering_dof: [f64; 6],
     /// Peak |τ_j| over the run.
     pub tau_peak: [f64; 6],
-    /// RMS error after the settling time.
-    pub rms_error: [f64; 6],
-    /// Peak |error| after the settling time.
-    pub peak_error: [f64; 6],
+    /// RMS error after the settling time; `None` (JSON `null`) when no sample lies after it
+    /// (a run shorter than the settling time, or one that diverged before it).
+    pub rms_error: Option<[f64; 6]>,
+    /// Peak |error| after the settling time; `None` as for `rms_error`.
+    pub peak_error: Option<[f64; 6]>,
     /// The settling time used (s).
     pub settle_time: f64,
     /// Fraction of control steps flagged saturated.
@@ -308,14 +309,9 @@ impl MetricsAccumulator {
         let iae = arr(&self.iae);
         let cost = (0..6).map(|j| ise[j] + iae[j] + mp[j] / 4.0).sum();
         let mp_quarter: f64 = mp.iter().map(|m| m / 4.0).sum();
-        let n = self.settled_n.max(1) as f64;
-        let rms = std::array::from_fn(|j| {
-            if self.settled_n == 0 {
-                0.0
-            } else {
-                (self.settled_sq[j] / n).sqrt()
-            }
-        });
+        let n = self.settled_n as f64;
+        let settled = self.settled_n > 0;
+        let rms = settled.then(|| std::array::from_fn(|j| (self.settled_sq[j] / n).sqrt()));
         Metrics {
             cost,
             cost_transient: self.track_transient.sum() + mp_quarter,
@@ -336,7 +332,7 @@ impl MetricsAccumulator {
             chattering_dof: arr(&self.chattering),
             tau_peak: arr(&self.tau_peak),
             rms_error: rms,
-            peak_error: arr(&self.peak),
+            peak_error: settled.then(|| arr(&self.peak)),
             settle_time: self.settle_time,
             saturation_fraction: if self.control_steps == 0 {
                 0.0
@@ -422,7 +418,7 @@ mod tests {
         }
         let r = m.finish();
         assert!((r.iae_dof[3] - e[3].abs()).abs() < 1e-12);
-        assert!((r.rms_error[3] - e[3].abs()).abs() < 1e-12);
+        assert!((r.rms_error.unwrap()[3] - e[3].abs()).abs() < 1e-12);
     }
 
     #[test]
@@ -459,7 +455,7 @@ mod tests {
                 proptest::prop_assert!((r.ise_dof[j] - e[j] * e[j] * t).abs() < 1e-9 * (1.0 + e[j] * e[j] * t));
                 proptest::prop_assert!((r.iae_dof[j] - e[j].abs() * t).abs() < 1e-9 * (1.0 + e[j].abs() * t));
                 proptest::prop_assert_eq!(r.mp_dof[j], 0.0);
-                proptest::prop_assert!((r.peak_error[j] - e[j].abs()).abs() < 1e-15);
+                proptest::prop_assert!((r.peak_error.unwrap()[j] - e[j].abs()).abs() < 1e-15);
             }
             proptest::prop_assert!((r.cost - (r.ise + r.iae)).abs() < 1e-9 * (1.0 + r.cost));
         }
@@ -564,7 +560,14 @@ mod tests {
     fn settling_window_and_bad_settings() {
         // Error 1 before 5 s, 0.1 after: RMS and peak see only the latter.
         let m = run(0.01, 10.0, |t| if t < 4.999 { 1.0 } else { 0.1 });
-        assert!((m.rms_error[0] - 0.1).abs() < 1e-12 && (m.peak_error[0] - 0.1).abs() < 1e-12);
+        assert!(
+            (m.rms_error.unwrap()[0] - 0.1).abs() < 1e-12
+                && (m.peak_error.unwrap()[0] - 0.1).abs() < 1e-12
+        );
+        // A run that ends before the settling time has no settled window: absent, not 0.
+        let short = run(0.01, 3.0, |_| 1.0);
+        assert_eq!((short.rms_error, short.peak_error), (None, None));
+        assert!(short.cost > 0.0);
         assert!(MetricsAccumulator::new(0.0, 1.0).is_err());
         assert!(MetricsAccumulator::new(0.01, -1.0).is_err());
     }

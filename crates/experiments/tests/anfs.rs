@@ -60,18 +60,18 @@ fn summary(name: &str, r: &RunResult) -> String {
         "{name:<28} J {:>8.3}  peak pos [cm] {:>6.2} {:>6.2} {:>6.2}  peak att [deg] {:>6.2} {:>6.2} {:>6.2}  \
          rms [cm|deg] {:.2} {:.2} {:.2} {:.2} {:.2} {:.2}  sat {:.4}  div {}",
         r.cost(),
-        m.peak_error[0] * 100.0,
-        m.peak_error[1] * 100.0,
-        m.peak_error[2] * 100.0,
-        m.peak_error[3].to_degrees(),
-        m.peak_error[4].to_degrees(),
-        m.peak_error[5].to_degrees(),
-        m.rms_error[0] * 100.0,
-        m.rms_error[1] * 100.0,
-        m.rms_error[2] * 100.0,
-        m.rms_error[3].to_degrees(),
-        m.rms_error[4].to_degrees(),
-        m.rms_error[5].to_degrees(),
+        m.peak_error.unwrap()[0] * 100.0,
+        m.peak_error.unwrap()[1] * 100.0,
+        m.peak_error.unwrap()[2] * 100.0,
+        m.peak_error.unwrap()[3].to_degrees(),
+        m.peak_error.unwrap()[4].to_degrees(),
+        m.peak_error.unwrap()[5].to_degrees(),
+        m.rms_error.unwrap()[0] * 100.0,
+        m.rms_error.unwrap()[1] * 100.0,
+        m.rms_error.unwrap()[2] * 100.0,
+        m.rms_error.unwrap()[3].to_degrees(),
+        m.rms_error.unwrap()[4].to_degrees(),
+        m.rms_error.unwrap()[5].to_degrees(),
         m.saturation_fraction,
         r.diverged
     )
@@ -89,16 +89,16 @@ fn assert_tracks(name: &str, c: &mut dyn Controller) -> RunResult {
     let m = &r.metrics;
     for j in 0..3 {
         assert!(
-            m.peak_error[j] < 0.05,
+            m.peak_error.unwrap()[j] < 0.05,
             "{name} dof {j}: {} m",
-            m.peak_error[j]
+            m.peak_error.unwrap()[j]
         );
     }
     for j in 3..6 {
         assert!(
-            m.peak_error[j] < 3f64.to_radians(),
+            m.peak_error.unwrap()[j] < 3f64.to_radians(),
             "{name} dof {j}: {} rad",
-            m.peak_error[j]
+            m.peak_error.unwrap()[j]
         );
     }
     assert!(
@@ -144,7 +144,7 @@ fn the_spec_table_is_a_weaker_anfsga() {
     let r_spec = undisturbed(&mut spec, &mut TraceRecorder::default());
     let r_ours = undisturbed(&mut anfsga(&model), &mut TraceRecorder::default());
     let peak = |r: &RunResult| {
-        r.metrics.peak_error[..3]
+        r.metrics.peak_error.unwrap()[..3]
             .iter()
             .cloned()
             .fold(0.0, f64::max)
@@ -202,7 +202,7 @@ fn disturbed_runs_stay_bounded() {
             assert!(!r.diverged, "{} seed {seed}: {:?}", c.name(), r.reason);
             let m = &r.metrics;
             assert!(
-                m.peak_error[..3].iter().all(|&e| e < 0.5),
+                m.peak_error.unwrap()[..3].iter().all(|&e| e < 0.5),
                 "{}: {:?}",
                 c.name(),
                 m.peak_error
@@ -287,8 +287,18 @@ fn report() {
             costs.push(r.cost());
             div += r.diverged as usize;
             let m = &r.metrics;
-            pos = pos.max(m.peak_error[..3].iter().cloned().fold(0.0, f64::max));
-            att = att.max(m.peak_error[3..].iter().cloned().fold(0.0, f64::max));
+            pos = pos.max(
+                m.peak_error.unwrap()[..3]
+                    .iter()
+                    .cloned()
+                    .fold(0.0, f64::max),
+            );
+            att = att.max(
+                m.peak_error.unwrap()[3..]
+                    .iter()
+                    .cloned()
+                    .fold(0.0, f64::max),
+            );
             sat = sat.max(m.saturation_fraction);
         }
         let n = costs.len() as f64;

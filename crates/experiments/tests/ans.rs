@@ -28,16 +28,16 @@ fn default_ans_tracks_every_reference() {
         let m = &r.metrics;
         for j in 0..3 {
             assert!(
-                m.peak_error[j] < 0.05,
+                m.peak_error.unwrap()[j] < 0.05,
                 "{name} dof {j}: {} m",
-                m.peak_error[j]
+                m.peak_error.unwrap()[j]
             );
         }
         for j in 3..6 {
             assert!(
-                m.peak_error[j] < 3f64.to_radians(),
+                m.peak_error.unwrap()[j] < 3f64.to_radians(),
                 "{name} dof {j}: {} rad",
-                m.peak_error[j]
+                m.peak_error.unwrap()[j]
             );
         }
         // Saturation is respected at every step, and nothing is NaN.
@@ -90,7 +90,7 @@ fn the_network_matters_on_the_paper_case() {
         let mut c =
             smc_controller::AnsController::new(Default::default(), settings, &model).unwrap();
         let r = run_closed_loop(&model, &NoDisturbance, &mut c, &traj, &s, &mut ()).unwrap();
-        r.metrics.peak_error[1]
+        r.metrics.peak_error.unwrap()[1]
     };
     let (with, without) = (peak(true), peak(false));
     assert!(
@@ -109,5 +109,5 @@ fn symmetric_cross_flow_drag_variant_tracks_too() {
     let mut c = ans(&model);
     let r = run_closed_loop(&model, &NoDisturbance, c.as_mut(), &traj, &s, &mut ()).unwrap();
     assert!(!r.diverged);
-    assert!(r.metrics.peak_error[1] < 0.05);
+    assert!(r.metrics.peak_error.unwrap()[1] < 0.05);
 }

@@ -33,16 +33,16 @@ fn yardstick_tracks_every_reference() {
         // The scale: about 0.6 cm and 0.9 deg after the transient on case 1.
         for j in 0..3 {
             assert!(
-                m.peak_error[j] < 0.01,
+                m.peak_error.unwrap()[j] < 0.01,
                 "{name} dof {j}: {} m",
-                m.peak_error[j]
+                m.peak_error.unwrap()[j]
             );
         }
         for j in 3..6 {
             assert!(
-                m.peak_error[j] < 1.2f64.to_radians(),
+                m.peak_error.unwrap()[j] < 1.2f64.to_radians(),
                 "{name} dof {j}: {} rad",
-                m.peak_error[j]
+                m.peak_error.unwrap()[j]
             );
         }
         assert!(m.cost.is_finite() && m.cost > 0.0 && m.cost == r.tracking_cost);

@@ -15,8 +15,8 @@ fn report(label: &str, r: &RunResult) {
     eprintln!(
         "{label}: J {:.3}, peak error after 5 s {:?}, RMS {:?}, saturated {:.3}, {:.2} s",
         r.cost(),
-        m.peak_error.map(|v| (v * 1e3).round() / 1e3),
-        m.rms_error.map(|v| (v * 1e3).round() / 1e3),
+        m.peak_error.unwrap().map(|v| (v * 1e3).round() / 1e3),
+        m.rms_error.unwrap().map(|v| (v * 1e3).round() / 1e3),
         m.saturation_fraction,
         r.wall_time_s
     );
@@ -26,8 +26,14 @@ fn check_tracking(r: &RunResult, trace: &TraceRecorder) {
     assert!(!r.diverged, "{:?}", r.reason);
     assert!(r.cost().is_finite());
     let m = &r.metrics;
-    let pos = m.peak_error[..3].iter().cloned().fold(0.0, f64::max);
-    let att = m.peak_error[3..].iter().cloned().fold(0.0, f64::max);
+    let pos = m.peak_error.unwrap()[..3]
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max);
+    let att = m.peak_error.unwrap()[3..]
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max);
     assert!(pos < 0.3, "peak position error after 5 s {pos} m");
     assert!(
         att < 10f64.to_radians(),

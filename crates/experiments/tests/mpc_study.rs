@@ -32,8 +32,14 @@ fn run(params: &QpsoMpcParams, linear: bool, disturbed: Option<u64>) -> (f64, f6
         }
     };
     let m = &r.metrics;
-    let pos = m.peak_error[..3].iter().cloned().fold(0.0, f64::max);
-    let att = m.peak_error[3..].iter().cloned().fold(0.0, f64::max);
+    let pos = m.peak_error.unwrap()[..3]
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max);
+    let att = m.peak_error.unwrap()[3..]
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max);
     (r.cost(), pos, att, r.wall_time_s, r.diverged)
 }
 

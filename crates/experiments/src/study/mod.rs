@@ -31,7 +31,9 @@ pub mod tuning;
 pub mod variance;
 
 use crate::ExperimentError;
-use output::{OutputFile, check_writable, io_error, recover, write_atomically, write_set};
+use output::{
+    OutputFile, OutputLock, check_writable, io_error, recover, write_atomically, write_set,
+};
 use rayon::prelude::*;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -205,8 +207,17 @@ fn read_manifest(dir: &Path) -> Result<Option<Manifest>, ExperimentError> {
         })
 }
 
-/// Removes the temporary files of run files whose writer was killed before its rename.
+/// Removes the temporary files of run files (and of the manifest) whose writer was killed
+/// before its rename (the caller holds the folder's lock, so no live writer owns them).
 fn remove_stale_temporaries(dir: &Path) {
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') && name.contains(".tmp") && e.path().is_file() {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
     let Ok(entries) = std::fs::read_dir(dir.join("runs")) else {
         return;
     };
@@ -288,12 +299,15 @@ impl<'a, S: Study> Executor<'a, S> {
         self
     }
 
-    /// Checks the folder, then runs what is missing and writes the outputs.
+    /// Checks the folder and takes its lock (`DIR/.lock`: a second process writing the same
+    /// folder is refused), then runs what is missing and writes the outputs.
     pub fn run(self) -> Result<Outcome, ExperimentError> {
         let clock = Instant::now();
         let (study, dir) = (self.study, self.dir.as_path());
         let config = study.config();
         check_writable(dir)?;
+        // One writer per folder: a second process is refused until this one ends (or dies).
+        let _lock = OutputLock::folder(dir)?;
         recover(dir)?;
         let manifest = |runs_done: usize, complete: bool| Manifest {
             format: FORMAT_VERSION,
@@ -562,6 +576,7 @@ pub fn merge<S: Study>(
         });
     }
     check_writable(out)?;
+    let _lock = OutputLock::folder(out)?;
     recover(out)?;
     if let Some(old) = read_manifest(out)?
         && (old.study != study.name() || old.config != config)

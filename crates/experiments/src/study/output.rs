@@ -75,7 +75,12 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// files it names are renamed into place (the set was complete); without one, the staging
 /// folder is removed (the set never started to replace the old one).
 pub fn recover(dir: &Path) -> Result<(), ExperimentError> {
-    let staging = dir.join(STAGING);
+    recover_named(dir, STAGING)
+}
+
+/// [`recover`] of the staging folder `dir/staging` ([`SetWriter::begin_named`]).
+pub fn recover_named(dir: &Path, staging: &str) -> Result<(), ExperimentError> {
+    let staging = dir.join(staging);
     if !staging.exists() {
         return Ok(());
     }
@@ -99,33 +104,296 @@ pub fn recover(dir: &Path) -> Result<(), ExperimentError> {
 /// Writes `files` into `dir` as a set (module docs): either every file is new or, after a
 /// failure, every file is as it was.
 pub fn write_set(dir: &Path, files: &[OutputFile]) -> Result<(), ExperimentError> {
-    recover(dir)?;
-    let staging = dir.join(STAGING);
-    let stage = || -> std::io::Result<()> {
-        std::fs::create_dir_all(&staging)?;
-        for f in files {
-            let p = staging.join(&f.path);
-            if let Some(parent) = p.parent() {
-                std::fs::create_dir_all(parent)?;
-            }
+    let mut set = SetWriter::begin(dir)?;
+    for f in files {
+        set.add(f)?;
+    }
+    set.commit()
+}
+
+/// A set of files written one by one — whole ([`SetWriter::add`]) or streamed
+/// ([`SetWriter::create`], for outputs too long to hold in memory) — into a staging folder
+/// and moved into place together by [`SetWriter::commit`] (the journal protocol of
+/// [`write_set`]). Dropped without a commit (an error, a full disk), it removes the staging
+/// folder: the previous set stays as it was and no hidden file is left behind.
+#[derive(Debug)]
+pub struct SetWriter {
+    dir: PathBuf,
+    staging: PathBuf,
+    files: Vec<PathBuf>,
+    committed: bool,
+}
+
+impl SetWriter {
+    /// Starts a set in `dir`, staged in `dir/.staging` (an interrupted earlier set there is
+    /// finished or discarded first, [`recover`]).
+    pub fn begin(dir: &Path) -> Result<Self, ExperimentError> {
+        Self::begin_named(dir, STAGING)
+    }
+
+    /// As [`SetWriter::begin`] with the staging folder `dir/staging` (several sets that
+    /// share a folder — files named by the user, such as `simulate --out run.csv` — each
+    /// stage in their own, `.run.csv.staging`).
+    pub fn begin_named(dir: &Path, staging: &str) -> Result<Self, ExperimentError> {
+        let dir = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        recover_named(dir, staging)?;
+        let staging = dir.join(staging);
+        std::fs::create_dir_all(&staging)
+            .map_err(|e| io_error(dir, format!("the output set was not written: {e}")))?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            staging,
+            files: Vec::new(),
+            committed: false,
+        })
+    }
+
+    fn staged(&mut self, rel: &Path) -> Result<PathBuf, ExperimentError> {
+        let p = self.staging.join(rel);
+        if let Some(parent) = p.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| self.failed(e))?;
+        }
+        self.files.push(rel.to_path_buf());
+        Ok(p)
+    }
+
+    fn failed(&self, e: impl std::fmt::Display) -> ExperimentError {
+        io_error(&self.dir, format!("the output set was not written: {e}"))
+    }
+
+    /// Adds a whole file to the set.
+    pub fn add(&mut self, f: &OutputFile) -> Result<(), ExperimentError> {
+        let p = self.staged(&f.path)?;
+        (|| -> std::io::Result<()> {
             let mut h = std::fs::File::create(&p)?;
             h.write_all(&f.bytes)?;
-            h.sync_all()?;
-        }
-        let list: String = files
-            .iter()
-            .map(|f| format!("{}\n", f.path.display()))
-            .collect();
-        write_atomically(&staging.join(JOURNAL), list.as_bytes())
-    };
-    if let Err(e) = stage() {
-        let _ = std::fs::remove_dir_all(&staging);
-        return Err(io_error(
-            dir,
-            format!("the output set was not written: {e}"),
-        ));
+            h.sync_all()
+        })()
+        .map_err(|e| self.failed(e))
     }
-    recover(dir)
+
+    /// Opens a file of the set for streaming (relative path `rel`); finish it with
+    /// [`SetWriter::close`].
+    pub fn create(
+        &mut self,
+        rel: impl AsRef<Path>,
+    ) -> Result<std::io::BufWriter<std::fs::File>, ExperimentError> {
+        let p = self.staged(rel.as_ref())?;
+        std::fs::File::create(&p)
+            .map(|f| std::io::BufWriter::with_capacity(1 << 16, f))
+            .map_err(|e| self.failed(e))
+    }
+
+    /// Flushes a streamed file to disk.
+    pub fn close(&self, w: std::io::BufWriter<std::fs::File>) -> Result<(), ExperimentError> {
+        w.into_inner()
+            .map_err(|e| self.failed(e.error()))
+            .and_then(|f| f.sync_all().map_err(|e| self.failed(e)))
+    }
+
+    /// Writes the journal and moves every file into place.
+    pub fn commit(mut self) -> Result<(), ExperimentError> {
+        let list: String = self
+            .files
+            .iter()
+            .map(|f| format!("{}\n", f.display()))
+            .collect();
+        write_atomically(&self.staging.join(JOURNAL), list.as_bytes())
+            .map_err(|e| self.failed(e))?;
+        self.committed = true;
+        let name = self
+            .staging
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| STAGING.into());
+        recover_named(&self.dir, &name)
+    }
+}
+
+impl Drop for SetWriter {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.staging);
+        }
+    }
+}
+
+/// Checks that the file `path` can be written before any work starts: it is not a folder,
+/// its folder is created and a probe file written and removed there.
+pub fn check_file_writable(path: &Path) -> Result<(), ExperimentError> {
+    if path.as_os_str().is_empty() || path.is_dir() || path.to_string_lossy().ends_with('/') {
+        return Err(io_error(path, "is a folder, not a file name"));
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    check_writable(dir)?;
+    if path.exists() {
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| io_error(path, format!("cannot write: {e}")))?;
+    }
+    Ok(())
+}
+
+/// An advisory lock on an output (`DIR/.lock`, or `.NAME.lock` beside a file), held while
+/// the value lives: a second process that asks for it is refused. The lock is the
+/// operating system's (`flock`), so a killed holder leaves no stuck lock (the file, with
+/// its stale pid, may stay; the next holder takes it over). Released and removed on drop.
+#[derive(Debug)]
+pub struct OutputLock {
+    path: PathBuf,
+    file: Option<std::fs::File>,
+}
+
+impl OutputLock {
+    /// Takes the lock of the output folder `dir` (`dir/.lock`; the folder is created).
+    pub fn folder(dir: &Path) -> Result<Self, ExperimentError> {
+        std::fs::create_dir_all(dir).map_err(|e| io_error(dir, format!("cannot create: {e}")))?;
+        Self::at(&dir.join(".lock"), dir)
+    }
+
+    /// Takes the lock of the output file `path` (`.NAME.lock` in its folder).
+    pub fn file(path: &Path) -> Result<Self, ExperimentError> {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "out".into());
+        Self::at(&path.with_file_name(format!(".{name}.lock")), path)
+    }
+
+    fn at(lock: &Path, what: &Path) -> Result<Self, ExperimentError> {
+        // A holder that removes the file as it releases it may leave us locking a file that
+        // is no longer at `lock`: check, and try again.
+        for _ in 0..100 {
+            let file = std::fs::OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false)
+                .open(lock)
+                .map_err(|e| io_error(lock, format!("cannot create the lock file: {e}")))?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(std::fs::TryLockError::WouldBlock) => {
+                    let holder = std::fs::read_to_string(lock).unwrap_or_default();
+                    let holder = holder.trim();
+                    return Err(ExperimentError::Study {
+                        field: "out".into(),
+                        message: format!(
+                            "{} is being written by another process{} (lock {}); wait for it \
+                             to finish or choose another output",
+                            what.display(),
+                            if holder.is_empty() {
+                                String::new()
+                            } else {
+                                format!(" (pid {holder})")
+                            },
+                            lock.display()
+                        ),
+                    });
+                }
+                Err(std::fs::TryLockError::Error(e)) => {
+                    return Err(io_error(lock, format!("cannot lock: {e}")));
+                }
+            }
+            if !same_file(&file, lock) {
+                continue;
+            }
+            let mut file = file;
+            (|| -> std::io::Result<()> {
+                file.set_len(0)?;
+                file.write_all(format!("{}\n", std::process::id()).as_bytes())?;
+                file.flush()
+            })()
+            .map_err(|e| io_error(lock, format!("cannot write the lock file: {e}")))?;
+            return Ok(Self {
+                path: lock.to_path_buf(),
+                file: Some(file),
+            });
+        }
+        Err(io_error(lock, "the lock file keeps being replaced"))
+    }
+}
+
+#[cfg(unix)]
+fn same_file(file: &std::fs::File, path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (file.metadata(), std::fs::metadata(path)) {
+        (Ok(a), Ok(b)) => a.ino() == b.ino() && a.dev() == b.dev(),
+        _ => false,
+    }
+}
+
+#[cfg(not(unix))]
+fn same_file(_file: &std::fs::File, path: &Path) -> bool {
+    path.exists()
+}
+
+impl Drop for OutputLock {
+    fn drop(&mut self) {
+        // Remove while holding the lock, then release (a waiter that opened the old file
+        // sees it is gone and opens a new one).
+        let _ = std::fs::remove_file(&self.path);
+        self.file.take();
+    }
+}
+
+/// Bytes free for an unprivileged writer on the file system that holds `path` (its
+/// nearest existing ancestor), when the platform says.
+pub fn available_space(path: &Path) -> Option<u64> {
+    let mut p = if path.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        path
+    };
+    while !p.exists() {
+        p = match p.parent() {
+            Some(q) if !q.as_os_str().is_empty() => q,
+            _ => Path::new("."),
+        };
+    }
+    #[cfg(unix)]
+    {
+        rustix::fs::statvfs(p)
+            .ok()
+            .map(|s| s.f_bavail.saturating_mul(s.f_frsize))
+    }
+    #[cfg(not(unix))]
+    {
+        None
+    }
+}
+
+/// Memory available to a new allocation (Linux: `MemAvailable` of `/proc/meminfo`), when
+/// known.
+pub fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib.saturating_mul(1024))
+}
+
+/// A byte count for messages: `12.3 GB`.
+pub fn human_bytes(b: f64) -> String {
+    const UNITS: [&str; 6] = ["B", "kB", "MB", "GB", "TB", "PB"];
+    let mut v = b;
+    let mut u = 0;
+    while v >= 1000.0 && u + 1 < UNITS.len() {
+        v /= 1000.0;
+        u += 1;
+    }
+    if u == 0 {
+        format!("{v:.0} B")
+    } else {
+        format!("{v:.1} {}", UNITS[u])
+    }
 }
 
 /// Checks that `dir` can hold results before any work starts: creates it, and writes and
@@ -149,6 +417,11 @@ pub fn fmt_f64(v: f64) -> String {
     } else {
         format!("{v:e}")
     }
+}
+
+/// An optional number as CSV text: [`fmt_f64`], or an empty field when absent.
+pub fn opt_f64(v: Option<f64>) -> String {
+    v.map_or_else(String::new, fmt_f64)
 }
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break (RFC 4180).

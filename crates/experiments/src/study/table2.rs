@@ -13,7 +13,7 @@
 //! and chattering that J does not see. `auvlab compare` is the quick form of this study on
 //! the same code path ([`Table2Study::evaluate`], [`Table2Study::summary`]).
 
-use super::output::{OutputFile, fmt_f64};
+use super::output::{OutputFile, fmt_f64, opt_f64};
 use super::{Study, stats_json};
 use crate::ExperimentError;
 use crate::closed_loop::RunResult;
@@ -78,10 +78,11 @@ pub struct Table2Record {
     pub chattering: f64,
     /// Fraction of steps saturated.
     pub saturation_fraction: f64,
-    /// Peak position error after the settling time (m).
-    pub peak_position_error: f64,
-    /// Peak attitude error after the settling time (rad).
-    pub peak_attitude_error: f64,
+    /// Peak position error after the settling time (m); `None` (an empty CSV field) when
+    /// the run has no sample after it.
+    pub peak_position_error: Option<f64>,
+    /// Peak attitude error after the settling time (rad); `None` as above.
+    pub peak_attitude_error: Option<f64>,
     /// The run left the envelope.
     pub diverged: bool,
     /// Wall time of the closed loop (s; not part of the study's files).
@@ -109,8 +110,12 @@ impl Table2Record {
             effort: m.effort,
             chattering: m.chattering,
             saturation_fraction: m.saturation_fraction,
-            peak_position_error: m.peak_error[..3].iter().fold(0.0, |a, &b| a.max(b)),
-            peak_attitude_error: m.peak_error[3..].iter().fold(0.0, |a, &b| a.max(b)),
+            peak_position_error: m
+                .peak_error
+                .map(|p| p[..3].iter().fold(0.0_f64, |a, &b| a.max(b))),
+            peak_attitude_error: m
+                .peak_error
+                .map(|p| p[3..].iter().fold(0.0_f64, |a, &b| a.max(b))),
             diverged: r.diverged,
             wall_time_s: r.wall_time_s,
         }
@@ -161,10 +166,15 @@ impl Table2Study {
                 });
             }
         }
-        if seeds.is_empty() {
+        if seeds.is_empty() || (seeds.len() < 2 && controllers.len() > 1) {
             return Err(ExperimentError::Study {
                 field: "seeds".into(),
-                message: "needs at least one sample".into(),
+                message: format!(
+                    "needs at least {} samples, got {} (the paired statistics of several \
+                     controllers need two)",
+                    if controllers.len() > 1 { 2 } else { 1 },
+                    seeds.len()
+                ),
             });
         }
         for (i, k) in seeds.iter().enumerate() {
@@ -414,16 +424,14 @@ pub fn runs_csv(records: &[(usize, &Table2Record)]) -> String {
         for v in [r.cost, r.ise, r.iae, r.mp, r.cost_transient, r.cost_steady]
             .iter()
             .chain(&r.cost_dof)
-            .chain(&[
-                r.effort,
-                r.chattering,
-                r.saturation_fraction,
-                r.peak_position_error,
-                r.peak_attitude_error,
-            ])
+            .chain(&[r.effort, r.chattering, r.saturation_fraction])
         {
             s.push(',');
             s.push_str(&fmt_f64(*v));
+        }
+        for v in [r.peak_position_error, r.peak_attitude_error] {
+            s.push(',');
+            s.push_str(&opt_f64(v));
         }
         s += &format!(",{}\n", r.diverged);
     }
