@@ -1,14 +1,19 @@
 //! Project automation for auvlab, in Rust rather than shell scripts (after rust-analyzer).
 //!
 //! ```text
-//! cargo xtask ci              # what .ci/run does: fmt check, clippy -D warnings, tests
+//! cargo xtask ci              # what .ci/run does: fmt check, clippy -D warnings, tests, slurm-test
 //! cargo xtask bench [NAME]    # criterion benches (all, or one bench target) and a summary
 //! cargo xtask run-default     # the README's main job (the quick Table 2 comparison), into out/
+//! cargo xtask slurm-test      # a real one-node Slurm cluster runs a 4-shard study + merge
+//! cargo xtask fuzz [SECONDS]  # the file parsers' fuzz targets (fuzz/), SECONDS each
 //! ```
 
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+mod fuzz;
+mod slurm;
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -17,6 +22,8 @@ fn main() -> Result<()> {
         Some("ci") => ci(&root),
         Some("bench") => bench(&root, args.get(1).map(String::as_str)),
         Some("run-default") => run_default(&root),
+        Some("slurm-test") => slurm::slurm_test(&root, args.iter().any(|a| a == "--dev")),
+        Some("fuzz") => fuzz::fuzz(&root, &args[1..]),
         Some("help") | Some("--help") | Some("-h") | None => {
             println!("{}", HELP);
             Ok(())
@@ -28,10 +35,20 @@ fn main() -> Result<()> {
 const HELP: &str = "cargo xtask <task>
 
 tasks:
-  ci             cargo fmt --check, clippy --workspace --all-targets -D warnings, cargo test --workspace --locked
+  ci             cargo fmt --check, clippy --workspace --all-targets -D warnings, cargo test --workspace --locked,
+                 slurm-test --dev (what .ci/run does)
   bench [NAME]   run the criterion benches (all, or the bench target NAME) and print the medians
   run-default    run the README's main job (ANSIGWO, ANFSGA, QPSO-MPC, ANFSMC on the paper's case under the paper
-                 disturbances, 8 seeds: the quick form of the paper's Table 2) into out/compare";
+                 disturbances, 8 seeds: the quick form of the paper's Table 2) into out/compare
+  slurm-test [--dev]
+                 install slurm-wlm and munge if missing (root), start a one-node cluster on loopback, run
+                 `auvlab slurm-script table2 --quick --controllers ans,anfsmc --shards 4` (array + merge), check the
+                 merged results equal a single-process run's, stop the daemons it started (--dev: the debug
+                 build of auvlab instead of a release build)
+  fuzz [SECONDS] [--replay]
+                 run every fuzz target of fuzz/ (scenario, vehicle, params) for SECONDS (default 60) each with
+                 cargo-fuzz (installed if missing; needs a nightly toolchain); without nightly or with --replay,
+                 replay the seed corpora through the same checks on stable";
 
 fn project_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -40,7 +57,7 @@ fn project_root() -> PathBuf {
         .to_path_buf()
 }
 
-fn cargo(root: &Path, args: &[&str]) -> Result<()> {
+pub(crate) fn cargo(root: &Path, args: &[&str]) -> Result<()> {
     eprintln!("$ cargo {}", args.join(" "));
     let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
         .args(args)
@@ -67,7 +84,8 @@ fn ci(root: &Path) -> Result<()> {
             "warnings",
         ],
     )?;
-    cargo(root, &["test", "--workspace", "--locked"])
+    cargo(root, &["test", "--workspace", "--locked"])?;
+    slurm::slurm_test(root, true)
 }
 
 fn bench(root: &Path, name: Option<&str>) -> Result<()> {

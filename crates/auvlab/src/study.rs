@@ -50,8 +50,9 @@ pub struct StudyArgs {
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
     /// Run only the indices ≡ I (mod K) (with --shards K); join the folders with `auvlab merge`.
-    /// Default: from Slurm's array variables (SLURM_ARRAY_TASK_ID, and SLURM_ARRAY_TASK_COUNT
-    /// or SLURM_ARRAY_TASK_MIN/MAX) when they are set, else the whole study.
+    /// Default: from Slurm's array variables when they are set (I = SLURM_ARRAY_TASK_ID with
+    /// --shards K; without it I = ID − SLURM_ARRAY_TASK_MIN and K = SLURM_ARRAY_TASK_COUNT
+    /// or MAX − MIN + 1), else the whole study.
     #[arg(long, value_name = "I")]
     pub shard: Option<usize>,
     /// Number of shards K.
@@ -294,6 +295,18 @@ fn shard_of(args: &StudyArgs) -> anyhow::Result<Shard> {
             None => Ok(Shard::ALL),
         };
     };
+    // With --shards K the task id is the shard (the script's array is 0..K-1, and a single
+    // index resubmitted with `sbatch --array=7` is still shard 7); without it the array's
+    // own range numbers the shards from its first task.
+    if let Some(k) = args.shards {
+        return Shard::new(id, k).map_err(|e| {
+            input(format!(
+                "SLURM_ARRAY_TASK_ID = {id} with --shards {k}: {e} (submit the array as \
+                 --array=0-{})",
+                k.saturating_sub(1)
+            ))
+        });
+    }
     let min = slurm_var("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
     let count = match (
         args.shards,

@@ -785,3 +785,34 @@ fn slurm_array_variables_choose_the_shard_and_the_script_chains_the_merge() {
     assert!(check.success());
     let _ = std::fs::remove_dir_all(&base);
 }
+
+#[test]
+fn a_resubmitted_single_array_index_is_still_its_shard() {
+    let base = tmp("resubmit");
+    let out = base.join("shard-2");
+    let o = auvlab()
+        .args([
+            "study",
+            "table2",
+            "--quick",
+            "--controllers",
+            "ans,anfsmc",
+            "--samples",
+            "2",
+            "--quiet",
+        ])
+        .args(["--shards", "3", "--out", out.to_str().unwrap()])
+        .env("SLURM_ARRAY_TASK_ID", "2")
+        .env("SLURM_ARRAY_TASK_MIN", "2")
+        .env("SLURM_ARRAY_TASK_MAX", "2")
+        .env("SLURM_ARRAY_TASK_COUNT", "1")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m = manifest(&out);
+    assert_eq!(
+        (m["shard"]["index"].as_u64(), m["shard"]["count"].as_u64()),
+        (Some(2), Some(3))
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}
