@@ -8,8 +8,8 @@
 //! `fuzz/corpus/TARGET/` (read only: what the fuzzer finds goes to
 //! `target/fuzz-corpus/TARGET/`, crashes to `fuzz/artifacts/TARGET/`), and prints each
 //! target's executions. Without nightly, or with `--replay`, it replays the seed corpora
-//! through the same checks on the stable toolchain (no coverage guidance: a regression
-//! test of the corpus, not fuzzing).
+//! (and `target/fuzz-corpus/` when earlier fuzzing left one) through the same checks on the
+//! stable toolchain (no coverage guidance: a regression test of the corpora, not fuzzing).
 
 use anyhow::{Context, Result, bail};
 use std::path::Path;
@@ -58,20 +58,24 @@ pub fn fuzz(root: &Path, args: &[String]) -> Result<()> {
                  replaying the seed corpora on stable instead"
             );
         }
-        return crate::cargo(
-            root,
-            &[
-                "run",
-                "--release",
-                "--manifest-path",
-                manifest.to_str().context("a UTF-8 path")?,
-                "--no-default-features",
-                "--bin",
-                "replay",
-                "--",
-                root.join("fuzz/corpus").to_str().context("a UTF-8 path")?,
-            ],
-        );
+        // The seed corpora, and what earlier fuzzing found when it is there.
+        let mut dirs = vec![root.join("fuzz/corpus")];
+        if root.join("target/fuzz-corpus").is_dir() {
+            dirs.push(root.join("target/fuzz-corpus"));
+        }
+        let mut a = vec![
+            "run".to_string(),
+            "--release".into(),
+            "--manifest-path".into(),
+            manifest.display().to_string(),
+            "--no-default-features".into(),
+            "--bin".into(),
+            "replay".into(),
+            "--".into(),
+        ];
+        a.extend(dirs.iter().map(|d| d.display().to_string()));
+        let a: Vec<&str> = a.iter().map(String::as_str).collect();
+        return crate::cargo(root, &a);
     }
     if !have_cargo_fuzz() {
         eprintln!("fuzz: installing cargo-fuzz");

@@ -37,7 +37,7 @@ pub struct CompareArgs {
     #[arg(long, value_name = "NAME=FILE")]
     pub params: Vec<String>,
     /// Worker threads (results do not depend on it).
-    #[arg(long, short = 'j', value_name = "N")]
+    #[arg(long, short = 'j', value_name = "N", visible_alias = "jobs")]
     pub threads: Option<usize>,
     /// Output directory for compare.json and compare.csv.
     #[arg(long, value_name = "DIR", default_value = "out/compare")]
@@ -120,6 +120,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     let spec = args.case.spec(&args.trajectory, Some(args.disturbances))?;
     let params = read_params(&args.params, &names)?;
     let _lock = crate::guard::out_dir(&args.out)?;
+    crate::guard::threads(args.threads)?;
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = args.threads {

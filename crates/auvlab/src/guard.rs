@@ -57,3 +57,13 @@ pub(crate) fn room_in_memory(what: &str, bytes: f64, flag: &str) -> anyhow::Resu
 pub(crate) fn provenance() -> serde_json::Value {
     serde_json::to_value(crate::study::provenance()).expect("provenance is plain data")
 }
+
+/// `--threads N` (alias `--jobs`): at least 1 when given (0 would silently mean every core).
+pub(crate) fn threads(n: Option<usize>) -> anyhow::Result<()> {
+    if n == Some(0) {
+        return Err(InputError::from_display(
+            "--threads must be at least 1 (got 0); leave it out for every core",
+        ));
+    }
+    Ok(())
+}

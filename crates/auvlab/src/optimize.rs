@@ -46,7 +46,7 @@ pub struct OptimizeArgs {
     #[arg(long)]
     pub params: Option<String>,
     /// Worker threads (runs are spread over them; results do not depend on it).
-    #[arg(long, short = 'j')]
+    #[arg(long, short = 'j', visible_alias = "jobs")]
     pub threads: Option<usize>,
     /// Write the JSON report here (atomically; checked for writing before the runs start).
     #[arg(long)]
@@ -62,6 +62,7 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<()> {
     fn input(e: impl std::fmt::Display) -> anyhow::Error {
         crate::InputError::from_display(e)
     }
+    crate::guard::threads(args.threads)?;
     let algorithm = Algorithm::parse(&args.algorithm).map_err(input)?;
     let problem = Benchmark::by_name(&args.function, args.dim).map_err(input)?;
     let params = match &args.params {
@@ -94,6 +95,19 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<()> {
         &format!("a population of {} in {} dimensions", args.pop, args.dim),
         2.0 * 8.0 * args.pop as f64 * args.dim as f64,
         "--pop",
+    )?;
+    // The report keeps every run's best position and best-so-far history.
+    let iterations = match args.evals {
+        Some(e) => e as f64 / args.pop as f64,
+        None => args.iters as f64,
+    };
+    crate::guard::room_in_memory(
+        &format!(
+            "the report of {} runs (each {} positions and {iterations:.0} history values)",
+            args.runs, args.dim
+        ),
+        8.0 * args.runs as f64 * (args.dim as f64 + iterations + 1.0),
+        "--runs",
     )?;
     let _lock = args
         .out

@@ -43,7 +43,7 @@ pub struct StudyArgs {
     pub quick: bool,
     /// Worker threads (results do not depend on it). Default: SLURM_CPUS_PER_TASK when set,
     /// else every core.
-    #[arg(long, short = 'j', value_name = "N")]
+    #[arg(long, short = 'j', value_name = "N", visible_alias = "threads")]
     pub jobs: Option<usize>,
     /// Master seed S: every run's seeds derive only from S and the run's index. Default 1
     /// (tuning-variance: 0, whose first tuning seed reproduces the shipped defaults).

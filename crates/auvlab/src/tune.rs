@@ -70,7 +70,7 @@ pub struct TuneArgs {
     #[arg(long)]
     pub no_warm_start: bool,
     /// Worker threads for the population's closed loops (results do not depend on it).
-    #[arg(long, short = 'j', value_name = "N")]
+    #[arg(long, short = 'j', value_name = "N", visible_alias = "jobs")]
     pub threads: Option<usize>,
     /// Write a resumable checkpoint (FILE.toml.checkpoint.json) every this many iterations;
     /// 0 disables. A rerun with the same arguments resumes from it.
@@ -143,6 +143,11 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         2.0 * 8.0 * args.pop as f64 * dim as f64,
         "--pop",
     )?;
+    crate::guard::room_in_memory(
+        &format!("the best-so-far history of {} iterations", args.iters),
+        8.0 * (args.iters as f64 + 1.0),
+        "--iters",
+    )?;
     // Nothing is computed before the output is known to be writable and ours alone.
     let _lock = crate::guard::out_file(&args.out)?;
     let case_seeds = match &args.case_seeds {
@@ -214,6 +219,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         v.get("checkpoint").cloned()
     };
 
+    crate::guard::threads(args.threads)?;
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = args.threads {
