@@ -474,6 +474,59 @@ mod tests {
     }
 
     #[test]
+    fn a_set_dropped_before_its_commit_leaves_the_old_files_and_nothing_hidden() {
+        let d = tmp("dropped");
+        write_set(&d, &[OutputFile::text("a.txt", "old")]).unwrap();
+        {
+            let mut set = SetWriter::begin(&d).unwrap();
+            let mut w = set.create("a.txt").unwrap();
+            w.write_all(b"half of a new file").unwrap();
+            set.close(w).unwrap();
+            // An error here (a full disk): the set is dropped uncommitted.
+        }
+        assert_eq!(std::fs::read_to_string(d.join("a.txt")).unwrap(), "old");
+        let names: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name())
+            .collect();
+        assert_eq!(names, ["a.txt"]);
+        let mut set = SetWriter::begin_named(&d, ".b.staging").unwrap();
+        set.add(&OutputFile::text("b.txt", "new")).unwrap();
+        set.commit().unwrap();
+        assert_eq!(std::fs::read_to_string(d.join("b.txt")).unwrap(), "new");
+        assert!(!d.join(".b.staging").exists());
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn one_lock_holder_at_a_time_and_none_left_behind() {
+        let d = tmp("lock");
+        let first = OutputLock::folder(&d).unwrap();
+        let pid = std::fs::read_to_string(d.join(".lock")).unwrap();
+        assert_eq!(pid.trim(), std::process::id().to_string());
+        let e = OutputLock::folder(&d).unwrap_err().to_string();
+        assert!(
+            e.contains("another process") && e.contains(pid.trim()),
+            "{e}"
+        );
+        drop(first);
+        assert!(!d.join(".lock").exists());
+        // A stale file (its holder was killed) does not block.
+        std::fs::write(d.join(".lock"), "999999\n").unwrap();
+        let again = OutputLock::folder(&d).unwrap();
+        drop(again);
+        let f = d.join("out.toml");
+        let held = OutputLock::file(&f).unwrap();
+        assert!(d.join(".out.toml.lock").exists());
+        assert!(OutputLock::file(&f).is_err());
+        drop(held);
+        assert!(available_space(&d).is_some_and(|b| b > 0));
+        assert_eq!(human_bytes(470e9), "470.0 GB");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
     fn an_unwritable_place_is_refused_up_front() {
         let d = tmp("file");
         std::fs::write(&d, "not a folder").unwrap();
