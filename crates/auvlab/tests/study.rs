@@ -125,6 +125,30 @@ fn results_do_not_depend_on_threads_shards_or_interruption() {
     for (i, r) in rows.iter().enumerate() {
         assert_eq!(r["run"], i.to_string());
     }
+    // The Friedman test in summary.json recomputes from runs.csv (blocks = replicates).
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(one.join("summary.json")).unwrap()).unwrap();
+    let test = &summary["friedman_by_population"][0]["test"];
+    let cost = |alg: &str, r: &str| -> f64 {
+        rows.iter()
+            .find(|x| x["algorithm"] == alg && x["population"] == "5" && x["replicate"] == r)
+            .unwrap()["cost"]
+            .parse()
+            .unwrap()
+    };
+    let blocks: Vec<Vec<f64>> = ["0", "1"]
+        .iter()
+        .map(|r| vec![cost("igwo", r), cost("ga", r)])
+        .collect();
+    let f = auvlab_stats::friedman(&blocks).unwrap();
+    assert_eq!(
+        test["p_value"].as_f64().unwrap().to_bits(),
+        f.p_value.to_bits()
+    );
+    assert_eq!(
+        test["statistic"].as_f64().unwrap().to_bits(),
+        f.statistic.to_bits()
+    );
     // Common random numbers: replicate r has the same seeds in every cell.
     let seeds: Vec<(&str, &str)> = rows
         .iter()
@@ -450,6 +474,60 @@ fn bad_study_input_exits_2_and_keeps_what_was_written() {
     );
     assert!(e.contains("--force") && e.contains("base"), "{e}");
     assert_eq!(before, results(&o));
+    // Shards whose manifests disagree (another study, another configuration) are refused.
+    let t2 = base.join("t2");
+    ok(&[
+        "study",
+        "table2",
+        "-q",
+        "--out",
+        t2.to_str().unwrap(),
+        "--controllers",
+        "ans",
+        "--samples",
+        "2",
+        "--shard",
+        "0",
+        "--shards",
+        "2",
+    ]);
+    let t2b = base.join("t2b");
+    ok(&[
+        "study",
+        "table2",
+        "-q",
+        "--out",
+        t2b.to_str().unwrap(),
+        "--controllers",
+        "ans",
+        "--samples",
+        "3",
+        "--shard",
+        "1",
+        "--shards",
+        "2",
+    ]);
+    let m = base.join("m");
+    fails(
+        &[
+            "merge",
+            "--out",
+            m.to_str().unwrap(),
+            t2.to_str().unwrap(),
+            t2b.to_str().unwrap(),
+        ],
+        "another configuration",
+    );
+    fails(
+        &[
+            "merge",
+            "--out",
+            m.to_str().unwrap(),
+            t2.to_str().unwrap(),
+            out,
+        ],
+        "another configuration",
+    );
     // A file where the folder should be.
     let f = base.join("file");
     std::fs::write(&f, "x").unwrap();
@@ -505,6 +583,26 @@ fn sensitivity_rows_reproduce_from_their_commands() {
         checked += 1;
     }
     assert_eq!(checked, 28);
+    // Every study takes the loop flags: table2 with the literal steps is that sensitivity row.
+    let t2 = base.join("t2");
+    ok(&[
+        "study",
+        "table2",
+        "-q",
+        "--out",
+        t2.to_str().unwrap(),
+        "--controllers",
+        "ans",
+        "--samples",
+        "1",
+        "--prefilter",
+        "0",
+    ]);
+    let literal = runs
+        .iter()
+        .find(|r| r["factor"] == "prefilter" && r["controller"] == "ans" && r["seed"] == "1")
+        .unwrap();
+    assert_eq!(csv(&t2.join("runs.csv"))[0]["cost"], literal["cost"]);
     let rows = csv(&d.join("sensitivity.csv"));
     // Every factor's default level plus its other levels, per controller.
     assert_eq!(rows.len(), (7 + 13) * 2);
@@ -515,7 +613,7 @@ fn sensitivity_rows_reproduce_from_their_commands() {
     }
     let defaults: Vec<&BTreeMap<String, String>> = rows
         .iter()
-        .filter(|r| r["level"].ends_with("(default)") && r["controller"] == "ans")
+        .filter(|r| r["level"].ends_with("(base)") && r["controller"] == "ans")
         .collect();
     assert_eq!(defaults.len(), 7);
     assert!(defaults.windows(2).all(|w| w[0]["mean"] == w[1]["mean"]));
@@ -625,6 +723,58 @@ fn robustness_points_at_the_preset_values_equal_the_preset_and_variance_runs_rep
         table["cost"].as_float().unwrap().to_bits(),
         recorded.to_bits()
     );
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn the_tracking_study_writes_what_track_writes() {
+    let base = tmp("track");
+    let d = base.join("t");
+    ok(&[
+        "study",
+        "tracking",
+        "-q",
+        "--out",
+        d.to_str().unwrap(),
+        "--controllers",
+        "ans,anfsmc",
+        "--trajectories",
+        "straight,paper",
+    ]);
+    let rows = csv(&d.join("runs.csv"));
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        let (t, c) = (&r["trajectory"], &r["controller"]);
+        let one = base.join(format!("{t}-{c}"));
+        ok(&[
+            "track",
+            "--controller",
+            c,
+            "--trajectory",
+            t,
+            "--disturbances",
+            "paper",
+            "--seed",
+            "1",
+            "--out",
+            one.to_str().unwrap(),
+        ]);
+        let dir = d.join(t).join(c);
+        assert_eq!(
+            std::fs::read(dir.join("trajectory.csv")).unwrap(),
+            std::fs::read(one.join("trajectory.csv")).unwrap()
+        );
+        let mut a: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        let mut b: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(one.join("summary.json")).unwrap())
+                .unwrap();
+        b.as_object_mut().unwrap().remove("wall_time_s");
+        a.as_object_mut().unwrap().remove("provenance");
+        b.as_object_mut().unwrap().remove("provenance");
+        assert_eq!(a, b, "{t} {c}");
+    }
     let _ = std::fs::remove_dir_all(&base);
 }
 
