@@ -1,11 +1,13 @@
 //! Project automation for auvlab, in Rust rather than shell scripts (after rust-analyzer).
 //!
 //! ```text
-//! cargo xtask ci              # what .ci/run does: fmt check, clippy -D warnings, tests
+//! cargo xtask ci              # what .ci/run does: fmt check, clippy -D warnings, tests, slurm-test
 //! cargo xtask bench [NAME]    # criterion benches (all, or one bench target) and a summary
 //! cargo xtask run-default     # the README's main job: reproduce --quick, into out/reproduce
 //! cargo xtask reproduce       # every figure and table of the paper's Section 4 and report.html
 //! cargo xtask browser-check REPORT   # headless Chromium: no console error, the 3-D view plays
+//! cargo xtask slurm-test      # a real one-node Slurm cluster runs a 4-shard study + merge
+//! cargo xtask fuzz [SECONDS]  # the file parsers' fuzz targets (fuzz/), SECONDS each
 //! ```
 //!
 //! `reproduce` links no simulation crate: it builds the release `auvlab` binary and calls
@@ -16,6 +18,9 @@ use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod fuzz;
+mod slurm;
+
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let root = project_root();
@@ -25,6 +30,8 @@ fn main() -> Result<()> {
         Some("run-default") => run_default(&root),
         Some("reproduce") => reproduce(&root, &args[1..]),
         Some("browser-check") => browser_check(&root, &args[1..]),
+        Some("slurm-test") => slurm::slurm_test(&root, args.iter().any(|a| a == "--dev")),
+        Some("fuzz") => fuzz::fuzz(&root, &args[1..]),
         Some("help") | Some("--help") | Some("-h") | None => {
             println!("{}", HELP);
             Ok(())
@@ -37,7 +44,8 @@ const HELP: &str = "cargo xtask <task>
 
 tasks:
   ci             cargo fmt --check, clippy --workspace --all-targets -D warnings, cargo test --workspace --locked,
-                 reproduce --quick into out/ci-reproduce and its browser check (what .ci/run does)
+                 slurm-test --dev, reproduce --quick into out/ci-reproduce and its browser check
+                 (what .ci/run does)
   bench [NAME]   run the criterion benches (all, or the bench target NAME) and print the medians
   run-default    run the README's main job: reproduce --quick (every study, figure, table and the report)
   reproduce [--quick|--full] [--only fig3,fig4,table1,fig5,fig6,fig7,fig8,table2,fig9,sensitivity,robustness,tuning-variance]
@@ -47,7 +55,16 @@ tasks:
                  (auvlab plot) and write DIR/report.html (default DIR: out/reproduce)
   browser-check REPORT [--out DIR]
                  open REPORT in headless Chromium (installed with apt-get when missing): no console error, the 3-D
-                 view renders (screenshot not blank) and its play control moves the vehicle; screenshots in DIR";
+                 view renders (screenshot not blank) and its play control moves the vehicle; screenshots in DIR
+  slurm-test [--dev]
+                 install slurm-wlm and munge if missing (root), start a one-node cluster on loopback, run
+                 `auvlab slurm-script table2 --quick --controllers ans,anfsmc --shards 4` (array + merge), check the
+                 merged results equal a single-process run's, stop the daemons it started (--dev: the debug
+                 build of auvlab instead of a release build)
+  fuzz [SECONDS] [--replay]
+                 run every fuzz target of fuzz/ (scenario, vehicle, params) for SECONDS (default 60) each with
+                 cargo-fuzz (installed if missing; needs a nightly toolchain); without nightly or with --replay,
+                 replay the seed corpora through the same checks on stable";
 
 fn project_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -56,7 +73,7 @@ fn project_root() -> PathBuf {
         .to_path_buf()
 }
 
-fn cargo(root: &Path, args: &[&str]) -> Result<()> {
+pub(crate) fn cargo(root: &Path, args: &[&str]) -> Result<()> {
     eprintln!("$ cargo {}", args.join(" "));
     let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
         .args(args)
@@ -84,6 +101,7 @@ fn ci(root: &Path) -> Result<()> {
         ],
     )?;
     cargo(root, &["test", "--workspace", "--locked"])?;
+    slurm::slurm_test(root, true)?;
     let out = root.join("out/ci-reproduce");
     let s = |a: &str| a.to_string();
     reproduce(root, &[s("--quick"), s("--out"), out.display().to_string()])?;

@@ -6,6 +6,7 @@ use crate::InputError;
 use crate::track::LoopArgs;
 use anyhow::Context;
 use disturbances::Preset;
+use experiments::study::output::check_writable;
 use experiments::study::sensitivity::{Retune, RobustnessStudy, SensitivityStudy, Sweeps};
 use experiments::study::table2::{PAPER_CONTROLLERS, PAPER_SAMPLES, Table2Study};
 use experiments::study::tracking::TrackingStudy;
@@ -42,15 +43,16 @@ pub struct StudyArgs {
     pub quick: bool,
     /// Worker threads (results do not depend on it). Default: SLURM_CPUS_PER_TASK when set,
     /// else every core.
-    #[arg(long, short = 'j', value_name = "N")]
+    #[arg(long, short = 'j', value_name = "N", visible_alias = "threads")]
     pub jobs: Option<usize>,
     /// Master seed S: every run's seeds derive only from S and the run's index. Default 1
     /// (tuning-variance: 0, whose first tuning seed reproduces the shipped defaults).
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
     /// Run only the indices ≡ I (mod K) (with --shards K); join the folders with `auvlab merge`.
-    /// Default: from Slurm's array variables (SLURM_ARRAY_TASK_ID, and SLURM_ARRAY_TASK_COUNT
-    /// or SLURM_ARRAY_TASK_MIN/MAX) when they are set, else the whole study.
+    /// Default: from Slurm's array variables when they are set (I = SLURM_ARRAY_TASK_ID with
+    /// --shards K; without it I = ID − SLURM_ARRAY_TASK_MIN and K = SLURM_ARRAY_TASK_COUNT
+    /// or MAX − MIN + 1), else the whole study.
     #[arg(long, value_name = "I")]
     pub shard: Option<usize>,
     /// Number of shards K.
@@ -306,6 +308,18 @@ fn shard_of(args: &StudyArgs) -> anyhow::Result<Shard> {
             None => Ok(Shard::ALL),
         };
     };
+    // With --shards K the task id is the shard (the script's array is 0..K-1, and a single
+    // index resubmitted with `sbatch --array=7` is still shard 7); without it the array's
+    // own range numbers the shards from its first task.
+    if let Some(k) = args.shards {
+        return Shard::new(id, k).map_err(|e| {
+            input(format!(
+                "SLURM_ARRAY_TASK_ID = {id} with --shards {k}: {e} (submit the array as \
+                 --array=0-{})",
+                k.saturating_sub(1)
+            ))
+        });
+    }
     let min = slurm_var("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
     let count = match (
         args.shards,
@@ -429,6 +443,17 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
             let samples = args
                 .samples
                 .unwrap_or(if args.quick { PAPER_SAMPLES } else { 30 });
+            let n_controllers = args
+                .controllers
+                .as_ref()
+                .map_or(PAPER_CONTROLLERS.len(), Vec::len);
+            if samples == 0 || (samples < 2 && n_controllers > 1) {
+                return Err(input(format!(
+                    "--samples must be at least {} (got {samples}): the paired statistics of \
+                     several controllers need two samples",
+                    if n_controllers > 1 { 2 } else { 1 }
+                )));
+            }
             AnyStudy::Table2(
                 Table2Study::new(
                     args.controllers
@@ -538,6 +563,8 @@ fn build(args: &StudyArgs) -> anyhow::Result<AnyStudy> {
 pub fn run(args: StudyArgs) -> anyhow::Result<()> {
     let shard = shard_of(&args)?;
     let study = build(&args)?;
+    // (The executor takes the folder's lock itself.)
+    check_writable(&args.out).map_err(|e| input(format!("--out: {e}")))?;
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = args
@@ -639,6 +666,7 @@ fn report(name: &str, out: &std::path::Path, o: &Outcome) {
 /// Runs `auvlab merge`.
 pub fn run_merge(args: MergeArgs) -> anyhow::Result<()> {
     let (name, config) = manifest_of(&args.shards[0]).map_err(input)?;
+    check_writable(&args.out).map_err(|e| input(format!("--out: {e}")))?;
     let study = AnyStudy::from_config(&name, &config).map_err(input)?;
     let p = provenance();
     let o = match &study {
