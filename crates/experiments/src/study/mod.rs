@@ -179,6 +179,42 @@ pub struct Outcome {
     pub wall_s: f64,
 }
 
+/// A study's tuning run: `controller` tuned by `algorithm` on `cases` (the mean of eq. 58
+/// over them) from a random or warm start, no checkpoints. Nothing in a study reads the
+/// population statistics, so bound-aware evaluation may also skip every candidate whose cost
+/// would only enter them ([`crate::tuning::Progress::BestSoFar`]): every result is
+/// bit-identical to `auvlab tune` with the same settings.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn tune_run(
+    cases: &[crate::Case],
+    controller: &str,
+    algorithm: metaheuristics::study::Algorithm,
+    population: usize,
+    iterations: usize,
+    seed: u64,
+    warm_start: bool,
+) -> Result<crate::TuneReport, ExperimentError> {
+    let settings = crate::TuneSettings {
+        controller: controller.to_string(),
+        algorithm,
+        algorithm_params: None,
+        population,
+        iterations,
+        seed,
+        evaluation: metaheuristics::Evaluation::Parallel,
+        warm_start,
+        checkpoint_every: 0,
+    };
+    crate::tuning::tune_with(
+        cases,
+        &settings,
+        crate::tuning::Progress::BestSoFar(&mut |_| {}),
+        None,
+        None,
+        true,
+    )
+}
+
 /// A summary as pretty JSON with a final line break.
 pub(crate) fn stats_json(v: &serde_json::Value) -> Result<String, ExperimentError> {
     serde_json::to_string_pretty(v)

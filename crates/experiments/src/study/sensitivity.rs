@@ -20,10 +20,9 @@ use super::{Study, stats_json};
 use crate::ExperimentError;
 use crate::protocol::{MpMode, StartMode};
 use crate::spec::{CaseSpec, DisturbanceOverrides};
-use crate::tuning::{Progress, TuneSettings, mean_cost, tune_with};
+use crate::tuning::mean_cost;
 use auvlab_stats as st;
 use disturbances::{CurrentOverrides, Preset, UncertaintyOverrides, WaveOverrides};
-use metaheuristics::Evaluation;
 use metaheuristics::study::Algorithm;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -180,25 +179,13 @@ impl CaseGrid {
                     .iter()
                     .map(|&s| spec.build(s))
                     .collect::<Result<Vec<_>, _>>()?;
-                let settings = TuneSettings {
-                    controller: ctl.to_string(),
-                    algorithm,
-                    algorithm_params: None,
-                    population: r.population,
-                    iterations: r.iterations,
-                    seed: r.seed,
-                    evaluation: Evaluation::Parallel,
-                    warm_start: true,
-                    checkpoint_every: 0,
-                };
-                // Nothing reads the population statistics: bound-aware evaluation may skip every
-                // candidate whose cost would only enter them (results bit-identical).
-                let report = tune_with(
+                let report = super::tune_run(
                     &cases,
-                    &settings,
-                    Progress::BestSoFar(&mut |_| {}),
-                    None,
-                    None,
+                    ctl,
+                    algorithm,
+                    r.population,
+                    r.iterations,
+                    r.seed,
                     true,
                 )?;
                 Some((report.params, mean_cost(&report.runs)))

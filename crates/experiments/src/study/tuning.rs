@@ -24,10 +24,9 @@ use crate::ExperimentError;
 use crate::case::Case;
 use crate::controllers::TunableSpace;
 use crate::spec::CaseSpec;
-use crate::tuning::{Progress, TuneSettings, mean_cost, tune_with};
+use crate::tuning::mean_cost;
 use auvlab_stats as st;
 use disturbances::Preset;
-use metaheuristics::Evaluation;
 use metaheuristics::rng::derive_seed;
 use metaheuristics::study::Algorithm;
 use serde::{Deserialize, Serialize};
@@ -281,26 +280,14 @@ impl Grid {
         let b = &self.base;
         let (seed, case_seed) = (b.optimiser_seed(r), b.case_seed(r));
         let case = self.case(case_seed)?;
-        let settings = TuneSettings {
-            controller: b.controller.clone(),
-            algorithm: c.algorithm,
-            algorithm_params: None,
-            population: c.population,
-            iterations: b.iterations,
-            seed,
-            evaluation: Evaluation::Parallel,
-            warm_start: false,
-            checkpoint_every: 0,
-        };
-        // Nothing reads the population statistics: bound-aware evaluation may skip every
-        // candidate whose cost would only enter them (results bit-identical to `auvlab tune`).
-        let report = tune_with(
+        let report = super::tune_run(
             std::slice::from_ref(&case),
-            &settings,
-            Progress::BestSoFar(&mut |_| {}),
-            None,
-            None,
-            true,
+            &b.controller,
+            c.algorithm,
+            c.population,
+            b.iterations,
+            seed,
+            false,
         )?;
         let heldout = self
             .heldout

@@ -14,10 +14,9 @@ use super::tuning::HELDOUT_SEEDS;
 use super::{Study, stats_json};
 use crate::ExperimentError;
 use crate::spec::CaseSpec;
-use crate::tuning::{Progress, TuneSettings, mean_cost, tune_with};
+use crate::tuning::mean_cost;
 use auvlab_stats as st;
 use disturbances::Preset;
-use metaheuristics::Evaluation;
 use metaheuristics::study::Algorithm;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -211,26 +210,14 @@ impl Study for VarianceStudy {
             .iter()
             .map(|&s| self.case.build(s))
             .collect::<Result<Vec<_>, _>>()?;
-        let settings = TuneSettings {
-            controller: t.controller.clone(),
-            algorithm: t.algorithm,
-            algorithm_params: None,
-            population: self.population,
-            iterations: self.iterations,
-            seed,
-            evaluation: Evaluation::Parallel,
-            warm_start: self.warm_start,
-            checkpoint_every: 0,
-        };
-        // Nothing reads the population statistics: bound-aware evaluation may skip every
-        // candidate whose cost would only enter them (results bit-identical).
-        let report = tune_with(
+        let report = super::tune_run(
             &cases,
-            &settings,
-            Progress::BestSoFar(&mut |_| {}),
-            None,
-            None,
-            true,
+            &t.controller,
+            t.algorithm,
+            self.population,
+            self.iterations,
+            seed,
+            self.warm_start,
         )?;
         let held = self
             .heldout_seeds
