@@ -47,8 +47,8 @@ enum Command {
     Tune(tune::TuneArgs),
     /// Compare controllers over several seeds: the paper's Table 2 and eq. (64), quick form.
     Compare(compare::CompareArgs),
-    /// Run one of the paper's studies (population, convergence, tracking, table2): resumable,
-    /// shardable, with statistics.
+    /// Run one of the paper's studies (population, convergence, tracking, table2) or ours
+    /// (sensitivity, robustness, tuning-variance): resumable, shardable, with statistics.
     Study(study::StudyArgs),
     /// Join the shard folders of one study into one folder with every result.
     Merge(study::MergeArgs),

@@ -38,7 +38,8 @@ pub struct StudyArgs {
     #[arg(value_name = "NAME")]
     pub name: String,
     /// Real, smaller budgets (population/convergence: 3 runs of 20 iterations; table2: 8
-    /// samples); explicit flags still override.
+    /// samples; sensitivity: 2 samples; robustness: 3 points a sweep, a 2 x 2 grid, 2 samples;
+    /// tuning-variance: 3 seeds, N = 10, T = 10); explicit flags still override.
     #[arg(long)]
     pub quick: bool,
     /// Worker threads (results do not depend on it). Default: SLURM_CPUS_PER_TASK when set,
