@@ -46,10 +46,7 @@ fn bench(c: &mut Criterion) {
         ("held per step", DisturbanceSampling::HeldPerStep),
         ("per RK4 stage", DisturbanceSampling::PerStage),
     ] {
-        let s = ClosedLoopSettings {
-            sampling,
-            ..settings
-        };
+        let s = settings.with_sampling(sampling);
         g.bench_function(format!("ctc paper 20 s, paper preset, {label}"), |b| {
             b.iter(|| {
                 let r = run_closed_loop(&plant, &run.disturbance, &mut ctc, &traj, &s, &mut ())

@@ -95,3 +95,67 @@ fn closed_loop_hot_paths_do_not_allocate() {
         "allocations in the ANS step or the held RK4 step"
     );
 }
+
+/// Records the calling thread's allocation count at the first and the last sample of a run
+/// (without allocating itself).
+#[derive(Default)]
+struct AllocationProbe {
+    first: Option<usize>,
+    last: usize,
+    rows: usize,
+}
+
+impl experiments::Observer for AllocationProbe {
+    fn observe(&mut self, _row: &experiments::TraceRow) {
+        let now = allocations();
+        self.first.get_or_insert(now);
+        self.last = now;
+        self.rows += 1;
+    }
+}
+
+/// The whole closed loop, step by step, allocates nothing: `run_closed_loop` on the paper's
+/// case with the disturbed plant of the `paper` preset (current, waves, lumped uncertainty,
+/// perturbed parameters) under both disturbance samplings, for the ANS controller, the two
+/// fuzzy sliding-mode baselines and the computed-torque yardstick. Counted between the first
+/// and the last sample (the set-up and the result are outside).
+#[test]
+fn closed_loop_runs_do_not_allocate_per_step() {
+    use disturbances::{DisturbanceConfig, Preset};
+    use experiments::{ClosedLoopSettings, DisturbanceSampling, Trajectory, run_closed_loop};
+    let nominal = Remus::prestero();
+    let traj = Trajectory::by_name("paper").unwrap();
+    let base = ClosedLoopSettings::for_trajectory(&traj).with_duration(3.0);
+    let real = DisturbanceConfig::from_preset(Preset::Paper, 1)
+        .resolve()
+        .unwrap()
+        .realise(nominal.params(), base.duration)
+        .unwrap();
+    let plant = Remus::new(real.plant.clone()).unwrap();
+    for name in ["ans", "anfsga", "anfsmc", "ctc"] {
+        for sampling in [
+            DisturbanceSampling::HeldPerStep,
+            DisturbanceSampling::PerStage,
+        ] {
+            let s = base.with_sampling(sampling);
+            let mut c = experiments::controllers::build(
+                name,
+                None,
+                &nominal,
+                s.step,
+                experiments::DEFAULT_TAU_MAX,
+            )
+            .unwrap();
+            let mut probe = AllocationProbe::default();
+            let r = run_closed_loop(&plant, &real.disturbance, c.as_mut(), &traj, &s, &mut probe)
+                .unwrap();
+            assert!(!r.diverged, "{name}: {:?}", r.reason);
+            assert_eq!(probe.rows, r.steps + 1, "{name}");
+            assert_eq!(
+                probe.last - probe.first.unwrap(),
+                0,
+                "{name} ({sampling:?}): allocations inside the closed loop's steps"
+            );
+        }
+    }
+}

@@ -6,6 +6,7 @@
 //! * [`Dynamics`]: a continuous-time model `ẋ = f(t, x, u)` over a [`StateVector`];
 //! * [`integrate`]: the fixed-step classical RK4 used by every simulation (input held over the
 //!   step) and an adaptive Dormand–Prince 5(4) used by tests as an accuracy oracle;
+//! * [`TauLimits`]: validated per-axis limits of the generalised force;
 //! * [`ControlInput`] (actuators or a generalised force) and the control vocabulary
 //!   ([`Controller`], [`Reference`], [`Measurement`]) that every controller shares;
 //! * [`Environment`] and [`Disturbance`]: what the ocean does to the vehicle (an external
@@ -19,6 +20,7 @@ pub mod environment;
 pub mod error;
 pub mod input;
 pub mod integrate;
+pub mod limits;
 pub mod state;
 pub mod tunable;
 pub mod types;
@@ -32,6 +34,7 @@ pub use environment::{
 pub use error::CoreError;
 pub use input::{ActuatorCommand, ControlInput, InputLimits, saturate_demand, saturate_direction};
 pub use integrate::{DormandPrince45, DormandPrinceSettings, Rk4};
+pub use limits::{LimitsError, TauLimits};
 pub use state::StateVector;
 pub use tunable::{Encoding, PARAMS_FILE_METADATA_KEYS, ParamBound};
 pub use types::*;

@@ -18,16 +18,19 @@
 //!   [`QuaternionForm`] (13 states, attitude as a unit quaternion: no trigonometry and no
 //!   singularity in the integrator; the fast path);
 //! * [`earth`]: the earth-fixed form of eqs. (6)–(8): M_η, C_η, D_η, g_η, G(ζ), R(ζ);
-//! * [`sim`]: fixed-step open-loop runs.
+//! * [`sim`]: fixed-step open-loop runs;
+//! * [`DEFAULT_TAU_MAX`]: the vehicle's default force limits.
 //!
 //! Sign conventions (Prestero): a positive rudder angle δr produces +Y at the tail and a
 //! negative yaw moment, turning the vehicle to port; a positive stern-plane angle δs
 //! produces −Z at the tail and a negative pitch moment, pitching the nose down.
 
+mod current_load;
 pub mod earth;
 mod error;
 pub mod forms;
 pub mod kinematics;
+mod limits;
 mod model;
 mod params;
 pub mod sim;
@@ -35,5 +38,6 @@ pub mod sim;
 pub use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 pub use error::DynamicsError;
 pub use forms::{EulerForm, QuaternionForm, VehicleState};
+pub use limits::DEFAULT_TAU_MAX;
 pub use model::{BodyCurrent, Remus, body_current};
 pub use params::{PRESTERO_REMUS_TOML, PRESTERO_YVV131_TOML, RemusParams, VEHICLE_NAMES};

@@ -247,15 +247,8 @@ impl Remus {
                 "must be finite and > 0",
             ));
         }
-        for (i, &t) in limits.tau_max.iter().enumerate() {
-            if t.is_nan() || t <= 0.0 {
-                return Err(DynamicsError::invalid(
-                    format!("tau_max[{i}]"),
-                    t,
-                    "must be > 0 (or infinite for no limit)",
-                ));
-            }
-        }
+        auv_core::TauLimits::new(limits.tau_max)
+            .map_err(|e| DynamicsError::invalid(e.field, e.value, e.rule))?;
         self.limits = limits;
         Ok(self)
     }

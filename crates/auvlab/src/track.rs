@@ -425,7 +425,7 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
     }
 
     // The output is checked, locked and known to fit before the loop starts.
-    let rows = case.settings.steps().map_err(input_error)? + 1;
+    let rows = case.settings.steps().map_err(|e| input_error(e.into()))? + 1;
     let _lock = crate::guard::out_dir(&args.out)?;
     crate::guard::room_on_disk(
         &args.out,

@@ -282,11 +282,7 @@ pub(crate) fn non_negative(field: &str, v: f64) -> Result<(), BaselineError> {
 /// Period finite > 0; every τ_max,i > 0 (∞ allowed: unlimited axis).
 pub(crate) fn validate_common(period: f64, tau_max: &Tau) -> Result<(), BaselineError> {
     positive("period", period)?;
-    for (i, &t) in tau_max.iter().enumerate() {
-        if t.is_nan() || t <= 0.0 {
-            return Err(setting_err(&format!("tau_max[{i}]"), t, "must be > 0"));
-        }
-    }
+    auv_core::TauLimits::new(*tau_max).map_err(|e| setting_err(e.field, e.value, e.rule))?;
     Ok(())
 }
 

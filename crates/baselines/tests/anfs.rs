@@ -1,82 +1,15 @@
 //! ANFSGA and ANFSMC one step at a time: the interface rules of controllers spec §3.1 and
-//! §1.7 (saturation, conditional integration, reset, no NaN), and a short local closed loop
-//! (RK4 on the quaternion form, 10-ms zero-order hold, the paper's case eqs. 59–61) that
-//! checks convergence without the `experiments` crate (which depends on this one).
+//! §1.7 (saturation, conditional integration, reset, no NaN), and a short closed loop on the
+//! paper's case (paper eqs. (59)–(61)) through `auv-sim`'s references and loop.
 
-#![allow(clippy::needless_range_loop)]
-use auv_core::{
-    ControlInput, Controller, Eta, Measurement, Nu, Reference, ReferencePoint, Rk4, Tau,
-    tracking_error,
-};
-use auv_dynamics::{QuaternionForm, Remus, VehicleState};
+use auv_core::{ControlInput, Controller, Eta, Measurement, NoDisturbance, Nu, Tau};
+use auv_dynamics::{DEFAULT_TAU_MAX as TAU_MAX, Remus};
+use auv_sim::testing::{Hold, TrackingLimits, assert_tracks};
+use auv_sim::{ClosedLoopSettings, RunResult, TraceRecorder, Trajectory, run_closed_loop};
 use baselines::anfsga::{AnfsgaController, AnfsgaParams, AnfsgaSettings};
 use baselines::anfsmc::{AnfsmcController, AnfsmcParams, AnfsmcSettings};
-use std::f64::consts::PI;
 
 const DT: f64 = 0.01;
-
-/// The paper's case 1 as `experiments::PaperCase1` builds it: X = 4 cos(πt/10),
-/// Y = 3 sin(πt/5), and the depth and attitude steps (1 m; π/3, π/4, π/3.5) through the
-/// critically damped prefilter 1/(τs + 1)², τ = 0.5 s.
-struct PaperCase;
-
-impl Reference for PaperCase {
-    fn at(&self, t: f64) -> ReferencePoint {
-        let (mut eta, mut d, mut dd) = (Eta::zeros(), Eta::zeros(), Eta::zeros());
-        let (wx, wy) = (PI / 10.0, PI / 5.0);
-        eta[0] = 4.0 * (wx * t).cos();
-        d[0] = -4.0 * wx * (wx * t).sin();
-        dd[0] = -4.0 * wx * wx * (wx * t).cos();
-        eta[1] = 3.0 * (wy * t).sin();
-        d[1] = 3.0 * wy * (wy * t).cos();
-        dd[1] = -3.0 * wy * wy * (wy * t).sin();
-        let tau = 0.5;
-        let a = t / tau;
-        let e = (-a).exp();
-        let s = (
-            1.0 - (1.0 + a) * e,
-            t / (tau * tau) * e,
-            (1.0 - a) / (tau * tau) * e,
-        );
-        for (j, amp) in [(2, 1.0), (3, PI / 3.0), (4, PI / 4.0), (5, PI / 3.5)] {
-            eta[j] = amp * s.0;
-            d[j] = amp * s.1;
-            dd[j] = amp * s.2;
-        }
-        ReferencePoint {
-            eta,
-            eta_dot: d,
-            eta_ddot: dd,
-        }
-    }
-    fn duration(&self) -> f64 {
-        20.0
-    }
-    fn name(&self) -> &str {
-        "paper"
-    }
-}
-
-/// A fixed set-point.
-struct Hold(Eta);
-
-impl Reference for Hold {
-    fn at(&self, _t: f64) -> ReferencePoint {
-        ReferencePoint {
-            eta: self.0,
-            eta_dot: Eta::zeros(),
-            eta_ddot: Eta::zeros(),
-        }
-    }
-    fn duration(&self) -> f64 {
-        1.0
-    }
-    fn name(&self) -> &str {
-        "hold"
-    }
-}
-
-const TAU_MAX: Tau = Tau::new(300.0, 8000.0, 1000.0, 10.0, 200.0, 200.0);
 
 fn anfsga(tau_max: Tau) -> AnfsgaController {
     AnfsgaController::new(
@@ -96,73 +29,27 @@ fn anfsmc(tau_max: Tau) -> AnfsmcController {
     .unwrap()
 }
 
-/// Runs the local closed loop for `duration` s; returns (peak |e| per DOF after 5 s,
-/// saturated-step fraction, the force history).
-fn run(c: &mut dyn Controller, duration: f64) -> ([f64; 6], f64, Vec<Tau>) {
-    let model = Remus::prestero();
-    let form = QuaternionForm(&model);
-    let rk4 = Rk4::new(DT).unwrap();
-    let mut state = VehicleState::new(Eta::zeros(), Nu::zeros());
-    let mut x = state.to_quaternion_vector();
-    let n = (duration / DT).round() as usize;
-    let (mut peak, mut sat, mut taus) = ([0.0f64; 6], 0usize, Vec::with_capacity(n));
-    for k in 0..n {
-        let t = k as f64 * DT;
-        if k > 0 {
-            state = VehicleState::from_quaternion_vector(&x, Some(&state));
-        }
-        let e = tracking_error(&PaperCase.at(t).eta, &state.eta);
-        if t >= 5.0 {
-            for j in 0..6 {
-                peak[j] = peak[j].max(e[j].abs());
-            }
-        }
-        let out = c.control(
-            t,
-            &Measurement {
-                eta: state.eta,
-                nu: state.nu,
-            },
-            &PaperCase,
-        );
-        let ControlInput::Generalized(tau) = out.input else {
-            panic!("a generalised force is expected");
-        };
-        assert!(tau.iter().all(|v| v.is_finite()), "{} at t = {t}", c.name());
-        sat += out.saturated as usize;
-        taus.push(tau);
-        x = rk4.step(&form, t, &x, &out.input);
-        assert!(x.iter().all(|v| v.is_finite()));
-    }
-    (peak, sat as f64 / n as f64, taus)
+/// Runs the closed loop on the paper's case for `duration` s, undisturbed, from rest at the
+/// origin; returns the result and the trace.
+fn run(c: &mut dyn Controller, duration: f64) -> (RunResult, TraceRecorder) {
+    let traj = Trajectory::by_name("paper").unwrap();
+    let s = ClosedLoopSettings::for_trajectory(&traj).with_duration(duration);
+    let mut trace = TraceRecorder::default();
+    let r = run_closed_loop(&Remus::prestero(), &NoDisturbance, c, &traj, &s, &mut trace).unwrap();
+    (r, trace)
 }
 
 #[test]
-fn both_track_the_paper_case_in_a_local_loop() {
+fn both_track_the_paper_case() {
     let mut cs: [Box<dyn Controller>; 2] = [Box::new(anfsga(TAU_MAX)), Box::new(anfsmc(TAU_MAX))];
     for c in cs.iter_mut() {
-        let (peak, sat, taus) = run(c.as_mut(), 12.0);
-        for j in 0..3 {
-            assert!(peak[j] < 0.05, "{} dof {j}: {} m", c.name(), peak[j]);
-        }
-        for j in 3..6 {
-            assert!(
-                peak[j] < 3f64.to_radians(),
-                "{} dof {j}: {} rad",
-                c.name(),
-                peak[j]
-            );
-        }
-        assert!(sat < 0.1, "{}: saturated {sat}", c.name());
-        for tau in &taus {
-            for i in 0..6 {
-                assert!(tau[i].abs() <= TAU_MAX[i] * (1.0 + 1e-12));
-            }
-        }
+        let (r, trace) = run(c.as_mut(), 12.0);
+        let name = c.name().to_string();
+        assert_tracks(&name, &r, &trace, &TAU_MAX, &TrackingLimits::ACCEPTANCE);
         // Reset, run again: bit-identical.
         c.reset();
-        let (_, _, again) = run(c.as_mut(), 12.0);
-        assert_eq!(taus, again, "{}", c.name());
+        let (_, again) = run(c.as_mut(), 12.0);
+        assert_eq!(trace, again, "{name}");
     }
 }
 

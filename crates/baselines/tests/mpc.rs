@@ -1,61 +1,16 @@
 //! QPSO-MPC and the clarabel linear MPC: settings, determinism, hold, warm start, and the
-//! QPSO-vs-QP gap, on a tiny local closed loop (nominal plant, QuaternionForm + RK4 at
-//! 0.01 s, zero-order hold) with a local copy of the paper's case 1 (eqs. 59–61).
+//! QPSO-vs-QP gap, on a short closed loop (nominal plant, `auv-sim`'s loop at 0.01 s) on the
+//! paper's case 1 (paper eqs. (59)–(61)).
 
-use auv_core::{
-    ControlInput, Controller, Eta, Measurement, Nu, Reference, ReferencePoint, Rk4, Tau,
-};
-use auv_dynamics::{QuaternionForm, Remus, VehicleState};
+use auv_core::{Controller, Measurement, NoDisturbance, Nu, Tau};
+use auv_dynamics::{DEFAULT_TAU_MAX as TAU_MAX, Remus, VehicleState};
+use auv_sim::{ClosedLoopSettings, PaperCase1, TraceRecorder, Trajectory, run_closed_loop};
 use baselines::BaselineError;
 use baselines::mpc::{
     HorizonProblem, LinearMpc, QpsoMpc, QpsoMpcParams, initial_plan, solve_linearised, solve_qpso,
 };
-use std::f64::consts::PI;
 
 const STEP: f64 = 0.01;
-const TAU_MAX: Tau = Tau::new(300.0, 8000.0, 1000.0, 10.0, 200.0, 200.0);
-
-/// The paper's case 1 with the steps through the critically damped prefilter
-/// 1/(0.5 s + 1)² (as `experiments::PaperCase1::default()`).
-struct Paper;
-
-impl Reference for Paper {
-    fn at(&self, t: f64) -> ReferencePoint {
-        let tau = 0.5;
-        let a = t / tau;
-        let e = (-a).exp();
-        let s = (
-            1.0 - (1.0 + a) * e,
-            t / (tau * tau) * e,
-            (1.0 - a) / (tau * tau) * e,
-        );
-        let (wx, wy) = (PI / 10.0, PI / 5.0);
-        let amp = [1.0, PI / 3.0, PI / 4.0, PI / 3.5];
-        let mut p = ReferencePoint {
-            eta: Eta::zeros(),
-            eta_dot: Eta::zeros(),
-            eta_ddot: Eta::zeros(),
-        };
-        p.eta[0] = 4.0 * (wx * t).cos();
-        p.eta_dot[0] = -4.0 * wx * (wx * t).sin();
-        p.eta_ddot[0] = -4.0 * wx * wx * (wx * t).cos();
-        p.eta[1] = 3.0 * (wy * t).sin();
-        p.eta_dot[1] = 3.0 * wy * (wy * t).cos();
-        p.eta_ddot[1] = -3.0 * wy * wy * (wy * t).sin();
-        for (k, a) in amp.iter().enumerate() {
-            p.eta[2 + k] = a * s.0;
-            p.eta_dot[2 + k] = a * s.1;
-            p.eta_ddot[2 + k] = a * s.2;
-        }
-        p
-    }
-    fn duration(&self) -> f64 {
-        20.0
-    }
-    fn name(&self) -> &str {
-        "paper"
-    }
-}
 
 /// Small settings for fast tests.
 fn small() -> QpsoMpcParams {
@@ -68,33 +23,20 @@ fn small() -> QpsoMpcParams {
     }
 }
 
-/// Runs the local closed loop for `steps` steps from rest at the origin; returns the
-/// applied forces and the measured states.
+/// Runs the closed loop on the paper's case for `steps` steps from rest at the origin;
+/// returns the applied forces τ_0 … τ_{steps−1} and the measured states at the same times.
 fn simulate(c: &mut dyn Controller, steps: usize) -> (Vec<Tau>, Vec<VehicleState>) {
-    let model = Remus::prestero();
-    let form = QuaternionForm(&model);
-    let rk4 = Rk4::new(STEP).unwrap();
-    let mut state = VehicleState::new(Eta::zeros(), Nu::zeros());
-    let mut x = state.to_quaternion_vector();
-    let (mut taus, mut states) = (Vec::new(), Vec::new());
-    for k in 0..steps {
-        let t = k as f64 * STEP;
-        if k > 0 {
-            state = VehicleState::from_quaternion_vector(&x, Some(&state));
-        }
-        let m = Measurement {
-            eta: state.eta,
-            nu: state.nu,
-        };
-        let out = c.control(t, &m, &Paper);
-        let ControlInput::Generalized(tau) = out.input else {
-            panic!("expected a generalised force");
-        };
-        taus.push(tau);
-        states.push(state);
-        x = rk4.step(&form, t, &x, &out.input);
-    }
-    (taus, states)
+    let traj = Trajectory::by_name("paper").unwrap();
+    let s = ClosedLoopSettings::for_trajectory(&traj).with_duration(steps as f64 * STEP);
+    let mut trace = TraceRecorder::default();
+    let r = run_closed_loop(&Remus::prestero(), &NoDisturbance, c, &traj, &s, &mut trace).unwrap();
+    assert!(!r.diverged && r.steps == steps, "{:?}", r.reason);
+    // The last row repeats the last input at t_N: drop it.
+    let rows = &trace.rows[..steps];
+    (
+        rows.iter().map(|row| row.tau).collect(),
+        rows.iter().map(|row| row.state).collect(),
+    )
 }
 
 fn setting_error(p: QpsoMpcParams) -> String {
@@ -280,7 +222,7 @@ fn warm_start_lowers_the_cost_at_equal_particles() {
         &TAU_MAX,
         t,
         &meas,
-        &Paper,
+        &PaperCase1::default(),
         &Nu::zeros(),
         &Tau::zeros(),
     )
@@ -317,7 +259,7 @@ fn qpso_approaches_the_linearised_qp_optimum() {
         &TAU_MAX,
         t,
         &meas,
-        &Paper,
+        &PaperCase1::default(),
         &Nu::zeros(),
         &Tau::zeros(),
     )

@@ -51,7 +51,7 @@ pub use config::{
 };
 pub use current::{Current, CurrentSpec};
 pub use error::DisturbanceError;
-pub use set::{DisturbanceSet, Realisation, Sum, environment_columns, equivalent_current_force};
+pub use set::{DisturbanceSet, Realisation, Sum, environment_columns};
 pub use uncertainty::{LumpedUncertainty, UncertaintySpec};
 pub use waves::{Spectrum, WavePhase, WaveSpec, Waves, spectral_density};
 

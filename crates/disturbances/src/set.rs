@@ -3,8 +3,8 @@
 use crate::current::Current;
 use crate::uncertainty::LumpedUncertainty;
 use crate::waves::Waves;
-use auv_core::{Disturbance, Environment, Nu, Tau, VehicleSnapshot};
-use auv_dynamics::{BodyCurrent, Remus, RemusParams, body_current};
+use auv_core::{Disturbance, Environment, VehicleSnapshot};
+use auv_dynamics::RemusParams;
 
 /// Current + waves + lumped uncertainty, each optional.
 ///
@@ -162,20 +162,4 @@ pub struct Realisation {
     pub plant: RemusParams,
     /// Current, waves and lumped uncertainty.
     pub disturbance: DisturbanceSet,
-}
-
-/// The *equivalent* current force D_oc (spec §4.1, for diagnostics only): the difference
-/// between the hydrodynamic forces at the relative velocity ν_r = ν − ν_c plus the
-/// added-mass term M_A ν̇_c, and the hydrodynamic forces at ν, i.e. what the current adds to
-/// the right-hand side of M_s ν̇ = ΣF. The paper's eq. (3) written this way is not circular.
-/// (The change of fin lift with u_r is not included.)
-pub fn equivalent_current_force(
-    model: &Remus,
-    vehicle: &VehicleSnapshot,
-    env: &Environment,
-) -> Tau {
-    let nu = &vehicle.nu;
-    let BodyCurrent { nu_r, nuc_dot, .. } = body_current(nu, &vehicle.rotation, env);
-    let nuc_dot6 = Nu::new(nuc_dot.x, nuc_dot.y, nuc_dot.z, 0.0, 0.0, 0.0);
-    model.hydrodynamic(&nu_r) + model.added_mass() * nuc_dot6 - model.hydrodynamic(nu)
 }

@@ -524,23 +524,3 @@ fn lumped_uncertainty_is_bounded_and_varies() {
         );
     }
 }
-
-#[test]
-fn equivalent_current_force_vanishes_without_current() {
-    let model = Remus::prestero();
-    let v = snapshot([0.0; 3], 0.4, [1.5, 0.1, 0.05, 0.01, 0.02, 0.03]);
-    let f = disturbances::equivalent_current_force(&model, &v, &Environment::CALM);
-    assert_eq!(f, auv_core::Tau::zeros());
-    // A current equal to the vehicle's own velocity cancels all hydrodynamic forces at zero rotation.
-    let still = snapshot([0.0; 3], 0.4, [1.5, 0.0, 0.0, 0.0, 0.0, 0.0]);
-    let env = Environment {
-        current: still.rotation * auv_core::Vec3::new(1.5, 0.0, 0.0),
-        ..Environment::CALM
-    };
-    let f = disturbances::equivalent_current_force(&model, &still, &env);
-    let expect = -model.hydrodynamic(&still.nu);
-    assert!(
-        (f - expect).norm() < 1e-9 * (1.0 + expect.norm()),
-        "{f} vs {expect}"
-    );
-}

@@ -164,10 +164,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .into_iter()
             .enumerate()
             {
-                let settings = ClosedLoopSettings {
-                    sampling: mode,
-                    ..base
-                };
+                let settings = base.with_sampling(mode);
                 let mut c = ComputedTorque::new(
                     nominal.clone(),
                     ComputedTorque::DEFAULT_OMEGA,

@@ -204,6 +204,7 @@ impl Case {
                 observer,
             ),
         }
+        .map_err(Into::into)
     }
 
     /// As [`Case::run`] without an observer, stopping as soon as the objective's lower bound
@@ -231,6 +232,7 @@ impl Case {
                 bound,
             ),
         }
+        .map_err(Into::into)
     }
 
     /// Builds controller `name` with `params` and runs it through the case (no observer).

@@ -176,15 +176,8 @@ pub fn inverse_dynamics_peak(
 
 /// Checks per-axis limits: each > 0 (NaN rejected; +∞ allowed).
 pub(crate) fn validate_tau_max(tau_max: &Tau) -> Result<(), ExperimentError> {
-    for (i, &t) in tau_max.iter().enumerate() {
-        if t.is_nan() || t <= 0.0 {
-            return Err(ExperimentError::invalid(
-                format!("tau_max[{i}]"),
-                t,
-                "must be > 0 (N or N m; infinite for no limit)",
-            ));
-        }
-    }
+    auv_core::TauLimits::new(*tau_max)
+        .map_err(|e| ExperimentError::invalid(e.field, e.value, e.rule))?;
     Ok(())
 }
 

@@ -66,6 +66,32 @@ pub enum ExperimentError {
     Stats(#[from] auvlab_stats::StatsError),
 }
 
+/// A simulation error is the experiments error of the same kind (field, value and rule, or
+/// the unknown name and the allowed ones), so messages and matches stay those of one type.
+impl From<auv_sim::SimError> for ExperimentError {
+    fn from(e: auv_sim::SimError) -> Self {
+        match e {
+            auv_sim::SimError::Invalid { field, value, rule } => {
+                Self::Invalid { field, value, rule }
+            }
+            auv_sim::SimError::UnknownName {
+                what,
+                name,
+                allowed,
+            } => Self::UnknownName {
+                what,
+                name,
+                allowed,
+            },
+            e => Self::Invalid {
+                field: "simulation".into(),
+                value: f64::NAN,
+                rule: e.to_string(),
+            },
+        }
+    }
+}
+
 impl ExperimentError {
     /// An [`ExperimentError::Invalid`] for `field`.
     pub fn invalid(field: impl Into<String>, value: f64, rule: impl Into<String>) -> Self {

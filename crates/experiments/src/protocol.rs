@@ -19,6 +19,7 @@ use crate::reference::{DEFAULT_PREFILTER_TAU, Prefilter, Trajectory};
 use auv_core::Reference;
 use auv_dynamics::VehicleState;
 use auv_dynamics::kinematics::j_inverse;
+pub use auv_sim::MpMode;
 use serde::{Deserialize, Serialize};
 
 /// Where the vehicle starts.
@@ -34,30 +35,6 @@ pub enum StartMode {
     /// reference, ν(0) = J(η_d(0))⁻¹ η̇_d(0) (so η̇(0) = η̇_d(0): zero error and zero error
     /// rate at t = 0). Name `on-reference`.
     OnReference,
-}
-
-/// Which overshoot Mp enters the cost J of eq. (58) (all three are always reported).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum MpMode {
-    /// The robust overshoot of the initial offset (`crate::metrics`, the default since the
-    /// first closed loop):
-    /// Mp_j = 0 if |e_j(0)| < 1e-3, else 100·max(0, max_k(−sgn(e_j(0)) e_j,k))/|e_j(0)|.
-    /// Name `offset`.
-    #[default]
-    Offset,
-    /// The paper's printed formula Mp = (ζ_d − ζ)/ζ × 100 %, as far as it is defined:
-    /// Mp_j = max(0, max over the samples with |ζ_j,k| ≥ [`MP_LITERAL_MIN_OUTPUT`] of
-    /// 100·e_j,k/|ζ_j,k|), with ζ the measured η and e = η_d − η (angles wrapped); 0 when no
-    /// sample qualifies. Name `literal`.
-    ///
-    /// [`MP_LITERAL_MIN_OUTPUT`]: crate::metrics::MP_LITERAL_MIN_OUTPUT
-    Literal,
-    /// Percent overshoot of a step response: for each DOF whose reference is a step from 0 to
-    /// a final value F_j ≠ 0 ([`Trajectory::step_targets`]: z, φ, θ, ψ of `paper`; z, ψ of
-    /// `straight`; z of `spiral`), Mp_j = 100·max(0, max_k (ζ_j,k − F_j)·sgn(F_j))/|F_j|
-    /// (angle differences wrapped); 0 for the other DOFs. Name `textbook`.
-    Textbook,
 }
 
 macro_rules! named_enum {
@@ -97,11 +74,6 @@ macro_rules! named_enum {
 named_enum!(StartMode, "start mode", [
     StartMode::Origin => "origin",
     StartMode::OnReference => "on-reference"
-]);
-named_enum!(MpMode, "Mp mode", [
-    MpMode::Offset => "offset",
-    MpMode::Literal => "literal",
-    MpMode::Textbook => "textbook"
 ]);
 
 /// The options of a closed-loop case between the well-posed defaults and the paper's literal
@@ -147,7 +119,7 @@ impl Protocol {
                 "must be finite and >= 0 (s; 0 = the paper's literal steps)",
             ));
         }
-        Prefilter::new(self.prefilter)
+        Ok(Prefilter::new(self.prefilter)?)
     }
 
     /// Checks every field for a loop of step `step` (s): the prefilter (`prefilter`) and the
@@ -160,7 +132,7 @@ impl Protocol {
 
     /// The trajectory `name` with this protocol's prefilter.
     pub fn trajectory(&self, name: &str) -> Result<Trajectory, ExperimentError> {
-        Trajectory::by_name_with(name, self.filter()?)
+        Ok(Trajectory::by_name_with(name, self.filter()?)?)
     }
 
     /// The initial state of `reference` under this protocol's start mode.

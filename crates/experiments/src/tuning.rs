@@ -140,11 +140,7 @@ impl<'a> TuningProblem<'a> {
             }
         }
         let mut runs = Vec::with_capacity(self.cases.len());
-        let mut rule = CostBound {
-            bound,
-            prefix: 0.0,
-            divisor: self.cases.len() as f64,
-        };
+        let mut rule = CostBound::new(bound, 0.0, self.cases.len() as f64);
         for (c, mut ctrl) in self.cases.iter().zip(controllers) {
             // The runs still to come cost at least 0.
             if let Some(v) = rule.reached(0.0) {

@@ -2,11 +2,12 @@
 //! of `experiments`: tracking of the paper's case without disturbances (peak and RMS errors
 //! after 5 s, the cost of eq. 58, saturation), determinism, and a disturbed run.
 //!
-//! `cargo test --release -p experiments --test anfs -- --ignored --nocapture` prints the
-//! figures of `docs/baselines-anfs.md` (8 seeds of the `paper` preset).
+//! The figures of `docs/baselines-anfs.md` (8 seeds of the `paper` preset) are printed by
+//! `cargo run --release -p experiments --example anfs_report`.
 
 use auv_core::{Controller, NoDisturbance};
 use auv_dynamics::Remus;
+use auv_sim::testing::{TrackingLimits, assert_tracks, peak_errors};
 use baselines::anfsga::{AnfsgaController, AnfsgaParams, AnfsgaSettings, ApproximatorInputs};
 use baselines::anfsmc::{AnfsmcController, AnfsmcParams, AnfsmcSettings};
 use disturbances::{DisturbanceConfig, Preset};
@@ -54,80 +55,35 @@ fn disturbed(c: &mut dyn Controller, seed: u64) -> RunResult {
     run_closed_loop(&plant, &real.disturbance, c, &traj, &s, &mut ()).unwrap()
 }
 
-fn summary(name: &str, r: &RunResult) -> String {
-    let m = &r.metrics;
-    format!(
-        "{name:<28} J {:>8.3}  peak pos [cm] {:>6.2} {:>6.2} {:>6.2}  peak att [deg] {:>6.2} {:>6.2} {:>6.2}  \
-         rms [cm|deg] {:.2} {:.2} {:.2} {:.2} {:.2} {:.2}  sat {:.4}  div {}",
-        r.cost(),
-        m.peak_error.unwrap()[0] * 100.0,
-        m.peak_error.unwrap()[1] * 100.0,
-        m.peak_error.unwrap()[2] * 100.0,
-        m.peak_error.unwrap()[3].to_degrees(),
-        m.peak_error.unwrap()[4].to_degrees(),
-        m.peak_error.unwrap()[5].to_degrees(),
-        m.rms_error.unwrap()[0] * 100.0,
-        m.rms_error.unwrap()[1] * 100.0,
-        m.rms_error.unwrap()[2] * 100.0,
-        m.rms_error.unwrap()[3].to_degrees(),
-        m.rms_error.unwrap()[4].to_degrees(),
-        m.rms_error.unwrap()[5].to_degrees(),
-        m.saturation_fraction,
-        r.diverged
-    )
-}
-
-/// The acceptance of the ANS controller (experiments/tests/ans.rs), applied to a baseline:
-/// after 5 s the position error stays below 5 cm and the attitude error below 3°; the run
-/// never diverges, never saturates for more than 10 % of its steps, τ is finite and inside
-/// τ_max at every step, and the state stays finite.
-fn assert_tracks(name: &str, c: &mut dyn Controller) -> RunResult {
+/// The acceptance of every controller ([`TrackingLimits::ACCEPTANCE`]) on the undisturbed
+/// paper case, with a finite cost of eq. (58) below 1e3.
+fn tracks(name: &str, c: &mut dyn Controller) {
     let mut trace = TraceRecorder::default();
     let r = undisturbed(c, &mut trace);
-    println!("{}", summary(name, &r));
-    assert!(!r.diverged, "{name}: {:?}", r.reason);
-    let m = &r.metrics;
-    for j in 0..3 {
-        assert!(
-            m.peak_error.unwrap()[j] < 0.05,
-            "{name} dof {j}: {} m",
-            m.peak_error.unwrap()[j]
-        );
-    }
-    for j in 3..6 {
-        assert!(
-            m.peak_error.unwrap()[j] < 3f64.to_radians(),
-            "{name} dof {j}: {} rad",
-            m.peak_error.unwrap()[j]
-        );
-    }
-    assert!(
-        m.saturation_fraction < 0.1,
-        "{name}: saturated {}",
-        m.saturation_fraction
+    assert_tracks(
+        name,
+        &r,
+        &trace,
+        &DEFAULT_TAU_MAX,
+        &TrackingLimits::ACCEPTANCE,
     );
-    for row in &trace.rows {
-        for i in 0..6 {
-            assert!(
-                row.tau[i].is_finite() && row.tau[i].abs() <= DEFAULT_TAU_MAX[i] * (1.0 + 1e-12)
-            );
-        }
-        assert!(row.state.is_finite());
-    }
-    assert!(r.cost().is_finite() && r.cost() < 1e3);
-    r
+    assert!(
+        r.cost().is_finite() && r.cost() < 1e3,
+        "{name}: J {}",
+        r.cost()
+    );
 }
 
 #[test]
 fn anfsga_tracks_the_paper_case() {
     let model = Remus::prestero();
-    assert_tracks("anfsga", &mut anfsga(&model));
+    tracks("anfsga", &mut anfsga(&model));
 }
 
 #[test]
 fn anfsmc_tracks_the_paper_case() {
     let model = Remus::prestero();
-    assert_tracks("anfsmc", &mut anfsmc(&model));
+    tracks("anfsmc", &mut anfsmc(&model));
 }
 
 #[test]
@@ -143,13 +99,7 @@ fn the_spec_table_is_a_weaker_anfsga() {
     let mut spec = AnfsgaController::new(AnfsgaParams::spec_table(), settings, &model).unwrap();
     let r_spec = undisturbed(&mut spec, &mut TraceRecorder::default());
     let r_ours = undisturbed(&mut anfsga(&model), &mut TraceRecorder::default());
-    let peak = |r: &RunResult| {
-        r.metrics.peak_error.unwrap()[..3]
-            .iter()
-            .cloned()
-            .fold(0.0, f64::max)
-    };
-    println!("{}\n{}", summary("spec", &r_spec), summary("ours", &r_ours));
+    let peak = |r: &RunResult| peak_errors(r).unwrap().0;
     assert!(
         peak(&r_ours) * 5.0 < peak(&r_spec),
         "{} vs {}",
@@ -198,7 +148,6 @@ fn disturbed_runs_stay_bounded() {
         for seed in [1, 2] {
             c.reset();
             let r = disturbed(c.as_mut(), seed);
-            println!("{}", summary(&format!("{} seed {seed}", c.name()), &r));
             assert!(!r.diverged, "{} seed {seed}: {:?}", c.name(), r.reason);
             let m = &r.metrics;
             assert!(
@@ -214,101 +163,5 @@ fn disturbed_runs_stay_bounded() {
                 m.saturation_fraction
             );
         }
-    }
-}
-
-#[test]
-#[ignore = "prints the figures of docs/baselines-anfs.md"]
-fn report() {
-    let model = Remus::prestero();
-    let base = AnfsgaSettings::new(STEP, DEFAULT_TAU_MAX);
-    let spec_ga = AnfsgaSettings {
-        theta_max: 30.0,
-        sigma: 1e-3,
-        ..base.clone().with_inputs(ApproximatorInputs::Errors)
-    };
-    let mk_ga = |p: AnfsgaParams, s: &AnfsgaSettings| -> Box<dyn Controller> {
-        Box::new(AnfsgaController::new(p, s.clone(), &model).unwrap())
-    };
-    let mk_mc = |p: AnfsmcParams, s: AnfsmcSettings| -> Box<dyn Controller> {
-        Box::new(AnfsmcController::new(p, s, &model).unwrap())
-    };
-    let spec_mc = AnfsmcSettings {
-        w_max: 50.0,
-        ..AnfsmcSettings::new(STEP, DEFAULT_TAU_MAX)
-    };
-    let mut variants: Vec<(String, Box<dyn Controller>)> = vec![
-        (
-            "anfsga (defaults)".into(),
-            mk_ga(AnfsgaParams::default(), &base),
-        ),
-        (
-            "anfsga error inputs".into(),
-            mk_ga(
-                AnfsgaParams::default(),
-                &base.clone().with_inputs(ApproximatorInputs::Errors),
-            ),
-        ),
-        (
-            "anfsga spec §3.3 as written".into(),
-            mk_ga(AnfsgaParams::spec_table(), &spec_ga),
-        ),
-        (
-            "anfsmc (defaults)".into(),
-            mk_mc(
-                AnfsmcParams::default(),
-                AnfsmcSettings::new(STEP, DEFAULT_TAU_MAX),
-            ),
-        ),
-        (
-            "anfsmc spec §3.4 table".into(),
-            mk_mc(AnfsmcParams::spec_table(), spec_mc),
-        ),
-    ];
-    let seeds: u64 = std::env::var("ANFS_SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(8);
-    for (name, c) in variants.iter_mut() {
-        c.reset();
-        let t0 = std::time::Instant::now();
-        let r = undisturbed(c.as_mut(), &mut TraceRecorder::default());
-        let wall = t0.elapsed().as_secs_f64();
-        println!(
-            "{}  ({:.2} ms/run)",
-            summary(&format!("{name} (none)"), &r),
-            wall * 1e3
-        );
-        let mut costs = Vec::new();
-        let (mut pos, mut att, mut sat, mut div) = (0.0f64, 0.0f64, 0.0f64, 0);
-        for seed in 1..=seeds {
-            c.reset();
-            let r = disturbed(c.as_mut(), seed);
-            costs.push(r.cost());
-            div += r.diverged as usize;
-            let m = &r.metrics;
-            pos = pos.max(
-                m.peak_error.unwrap()[..3]
-                    .iter()
-                    .cloned()
-                    .fold(0.0, f64::max),
-            );
-            att = att.max(
-                m.peak_error.unwrap()[3..]
-                    .iter()
-                    .cloned()
-                    .fold(0.0, f64::max),
-            );
-            sat = sat.max(m.saturation_fraction);
-        }
-        let n = costs.len() as f64;
-        let mean = costs.iter().sum::<f64>() / n;
-        let sd =
-            (costs.iter().map(|c| (c - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
-        println!(
-            "{name:<28} paper preset, {seeds} seeds: J {mean:.3} ± {sd:.3}; worst peak pos {:.2} cm, att {:.2} deg; max sat {sat:.4}; diverged {div}",
-            pos * 100.0,
-            att.to_degrees()
-        );
     }
 }

@@ -3,6 +3,7 @@
 
 use auv_core::NoDisturbance;
 use auv_dynamics::{Remus, RemusParams};
+use auv_sim::testing::{TrackingLimits, assert_tracks};
 use disturbances::{DisturbanceConfig, Preset};
 use experiments::reference::TRAJECTORY_NAMES;
 use experiments::{
@@ -24,34 +25,12 @@ fn default_ans_tracks_every_reference() {
         let mut c = ans(&model);
         let mut trace = TraceRecorder::default();
         let r = run_closed_loop(&model, &NoDisturbance, c.as_mut(), &traj, &s, &mut trace).unwrap();
-        assert!(!r.diverged, "{name}: {:?}", r.reason);
-        let m = &r.metrics;
-        for j in 0..3 {
-            assert!(
-                m.peak_error.unwrap()[j] < 0.05,
-                "{name} dof {j}: {} m",
-                m.peak_error.unwrap()[j]
-            );
-        }
-        for j in 3..6 {
-            assert!(
-                m.peak_error.unwrap()[j] < 3f64.to_radians(),
-                "{name} dof {j}: {} rad",
-                m.peak_error.unwrap()[j]
-            );
-        }
-        // Saturation is respected at every step, and nothing is NaN.
-        for row in &trace.rows {
-            let tau = row.tau;
-            for i in 0..6 {
-                assert!(tau[i].is_finite() && tau[i].abs() <= DEFAULT_TAU_MAX[i] * (1.0 + 1e-12));
-            }
-            assert!(row.state.is_finite());
-        }
-        assert!(
-            m.saturation_fraction < 0.1,
-            "{name}: saturated {}",
-            m.saturation_fraction
+        assert_tracks(
+            name,
+            &r,
+            &trace,
+            &DEFAULT_TAU_MAX,
+            &TrackingLimits::ACCEPTANCE,
         );
     }
 }

@@ -168,15 +168,9 @@ fn settings_are_checked() {
     assert!(e.to_string().contains("period"), "{e}");
     let mut c = ctc(&model, DEFAULT_TAU_MAX);
     for bad in [
-        ClosedLoopSettings { step: 0.0, ..s },
-        ClosedLoopSettings {
-            duration: 0.001,
-            ..s
-        },
-        ClosedLoopSettings {
-            settle_time: -1.0,
-            ..s
-        },
+        s.with_step(0.0),
+        s.with_duration(0.001),
+        s.with_settle_time(-1.0),
     ] {
         assert!(run_closed_loop(&model, &NoDisturbance, &mut c, &traj, &bad, &mut ()).is_err());
     }
@@ -186,14 +180,8 @@ fn settings_are_checked() {
 fn sampling_modes_and_trace() {
     let model = Remus::prestero();
     let traj = Trajectory::by_name("paper").unwrap();
-    let s = ClosedLoopSettings {
-        duration: 5.0,
-        ..ClosedLoopSettings::for_trajectory(&traj)
-    };
-    let stage = ClosedLoopSettings {
-        sampling: DisturbanceSampling::PerStage,
-        ..s
-    };
+    let s = ClosedLoopSettings::for_trajectory(&traj).with_duration(5.0);
+    let stage = s.with_sampling(DisturbanceSampling::PerStage);
     // Without a disturbance the two modes are the same computation.
     let mut trace = TraceRecorder::default();
     let a = run_closed_loop(

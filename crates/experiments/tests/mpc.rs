@@ -4,6 +4,7 @@
 
 use auv_core::NoDisturbance;
 use auv_dynamics::Remus;
+use auv_sim::testing::peak_errors;
 use baselines::mpc::{LinearMpc, QpsoMpc, QpsoMpcParams};
 use disturbances::{DisturbanceConfig, Preset};
 use experiments::{
@@ -25,15 +26,7 @@ fn report(label: &str, r: &RunResult) {
 fn check_tracking(r: &RunResult, trace: &TraceRecorder) {
     assert!(!r.diverged, "{:?}", r.reason);
     assert!(r.cost().is_finite());
-    let m = &r.metrics;
-    let pos = m.peak_error.unwrap()[..3]
-        .iter()
-        .cloned()
-        .fold(0.0, f64::max);
-    let att = m.peak_error.unwrap()[3..]
-        .iter()
-        .cloned()
-        .fold(0.0, f64::max);
+    let (pos, att) = peak_errors(r).unwrap();
     assert!(pos < 0.3, "peak position error after 5 s {pos} m");
     assert!(
         att < 10f64.to_radians(),

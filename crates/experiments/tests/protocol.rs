@@ -5,8 +5,7 @@ use auv_core::{ControlOutput, Controller, Eta, Measurement, Reference};
 use disturbances::Preset;
 use experiments::closed_loop::control_ratio;
 use experiments::{
-    Case, ClosedLoopSettings, MpMode, Protocol, RunResult, StartMode, TraceRecorder, TuneSettings,
-    tune,
+    Case, MpMode, Protocol, RunResult, StartMode, TraceRecorder, TuneSettings, tune,
 };
 use metaheuristics::Evaluation;
 use metaheuristics::study::Algorithm;
@@ -155,13 +154,7 @@ fn on_reference_start_has_zero_initial_error() {
         let d = Case::standard_with(traj, None, 0, &protocol(|p| p.prefilter = prefilter)).unwrap();
         // Only the initial state changed.
         assert_eq!(case.reference, d.reference);
-        assert_eq!(
-            ClosedLoopSettings {
-                initial: d.settings.initial,
-                ..case.settings
-            },
-            d.settings
-        );
+        assert_eq!(case.settings.with_initial(d.settings.initial), d.settings);
         let r0 = case.reference.at(0.0);
         let x0 = case.settings.initial;
         assert_eq!(x0.eta, r0.eta, "{traj}");

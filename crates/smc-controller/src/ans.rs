@@ -150,11 +150,7 @@ impl AnsSettings {
         if !(self.period.is_finite() && self.period > 0.0) {
             return Err(bad("period", self.period, "must be finite and > 0"));
         }
-        for (i, &t) in self.tau_max.iter().enumerate() {
-            if t.is_nan() || t <= 0.0 {
-                return Err(bad(&format!("tau_max[{i}]"), t, "must be > 0"));
-            }
-        }
+        auv_core::TauLimits::new(self.tau_max).map_err(|e| bad(e.field, e.value, e.rule))?;
         for (field, v) in [("rbf_width", self.rbf_width), ("w_max", self.w_max)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(bad(field, v, "must be finite and > 0"));

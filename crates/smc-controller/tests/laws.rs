@@ -1,8 +1,9 @@
 //! The control laws on scalar plants (controllers spec §1.12, T2) and the controller's
 //! saturation and anti-windup (T6).
 
-use auv_core::{ControlInput, Controller, Eta, Measurement, Nu, Reference, ReferencePoint, Tau};
+use auv_core::{ControlInput, Controller, Eta, Measurement, Nu, Tau};
 use auv_dynamics::Remus;
+use auv_sim::testing::Hold;
 use smc_controller::gains::{GainFormula, N2_COEFFICIENT_PROOF, n1, n2, sgn, st_gains};
 use smc_controller::{AnsController, AnsParams, AnsSettings};
 
@@ -68,23 +69,6 @@ fn super_twisting_chatters_less_than_sign_smc() {
         "total variation: super-twisting {tv_st}, sign {tv_sign}"
     );
     assert!(s_sign > 0.0);
-}
-
-struct Hold(Eta);
-impl Reference for Hold {
-    fn at(&self, _t: f64) -> ReferencePoint {
-        ReferencePoint {
-            eta: self.0,
-            eta_dot: Eta::zeros(),
-            eta_ddot: Eta::zeros(),
-        }
-    }
-    fn duration(&self) -> f64 {
-        1.0
-    }
-    fn name(&self) -> &str {
-        "hold"
-    }
 }
 
 /// T6: a demand beyond the limits is scaled down as a whole (direction kept), flagged, and

@@ -310,15 +310,11 @@ impl Problem for HorizonProblem<'_> {
 
 /// Checks the force limits: each finite and > 0 (the QPSO box needs finite bounds).
 pub(crate) fn check_tau_max(tau_max: &Tau) -> Result<(), BaselineError> {
-    for (i, &t) in tau_max.iter().enumerate() {
-        if !(t.is_finite() && t > 0.0) {
-            return Err(BaselineError::Setting {
-                field: format!("tau_max[{i}]"),
-                value: t,
-                rule: "must be finite and > 0 (the MPC's input box)".into(),
-            });
-        }
-    }
+    auv_core::TauLimits::finite(*tau_max).map_err(|e| BaselineError::Setting {
+        field: e.field.into(),
+        value: e.value,
+        rule: format!("{} (the MPC's input box)", e.rule),
+    })?;
     Ok(())
 }
 

@@ -17,9 +17,8 @@
 //! metrics of the samples taken so far are kept (`tracking_cost` is eq. 58 over them).
 //! An optimiser never sees NaN.
 
-use crate::ExperimentError;
-use crate::metrics::{DEFAULT_SETTLE_TIME, Metrics, MetricsAccumulator};
-use crate::protocol::MpMode;
+use crate::SimError;
+use crate::metrics::{DEFAULT_SETTLE_TIME, Metrics, MetricsAccumulator, MpMode};
 use auv_core::{
     ControlInput, ControlOutput, Controller, Disturbance, Disturbed, Measurement, Reference,
     ReferencePoint, Rk4, Tau, VehicleDynamics,
@@ -57,7 +56,11 @@ pub enum DisturbanceSampling {
 }
 
 /// Settings of one closed-loop run.
+///
+/// Built by [`ClosedLoopSettings::for_trajectory`] and adjusted with the `with_*` methods or
+/// by setting fields; `#[non_exhaustive]`, so settings can be added without breaking users.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct ClosedLoopSettings {
     /// Integration step h (s), and the control period unless `control_period` is set.
     pub step: f64,
@@ -84,12 +87,12 @@ pub struct ClosedLoopSettings {
 /// The number of plant steps m per control period: 1 for `None`; for `Some(p)`, p / `step`
 /// if that is a positive whole number (to 1e-9 relative), else an error naming
 /// `control_period`.
-pub fn control_ratio(control_period: Option<f64>, step: f64) -> Result<usize, ExperimentError> {
+pub fn control_ratio(control_period: Option<f64>, step: f64) -> Result<usize, SimError> {
     let Some(p) = control_period else {
         return Ok(1);
     };
     if !(step.is_finite() && step > 0.0) {
-        return Err(ExperimentError::invalid(
+        return Err(SimError::invalid(
             "step",
             step,
             "must be finite and > 0 (s)",
@@ -98,7 +101,7 @@ pub fn control_ratio(control_period: Option<f64>, step: f64) -> Result<usize, Ex
     let ratio = p / step;
     let m = ratio.round();
     if !(p.is_finite() && m >= 1.0) || (ratio - m).abs() > 1e-9 * m || m > 1e9 {
-        return Err(ExperimentError::invalid(
+        return Err(SimError::invalid(
             "control_period",
             p,
             format!("must be a positive whole multiple of the step ({step} s)"),
@@ -124,23 +127,65 @@ impl ClosedLoopSettings {
         }
     }
 
+    /// The same settings with integration step h = `step` (s).
+    pub fn with_step(self, step: f64) -> Self {
+        Self { step, ..self }
+    }
+
+    /// The same settings with duration T = `duration` (s).
+    pub fn with_duration(self, duration: f64) -> Self {
+        Self { duration, ..self }
+    }
+
+    /// The same settings with initial state `initial`.
+    pub fn with_initial(self, initial: VehicleState) -> Self {
+        Self { initial, ..self }
+    }
+
+    /// The same settings with disturbance sampling `sampling`.
+    pub fn with_sampling(self, sampling: DisturbanceSampling) -> Self {
+        Self { sampling, ..self }
+    }
+
+    /// The same settings with settling time `settle_time` (s).
+    pub fn with_settle_time(self, settle_time: f64) -> Self {
+        Self {
+            settle_time,
+            ..self
+        }
+    }
+
+    /// The same settings with the controller's period `control_period` (s; `None`: the step).
+    pub fn with_control_period(self, control_period: Option<f64>) -> Self {
+        Self {
+            control_period,
+            ..self
+        }
+    }
+
+    /// The same settings with overshoot `mp` in the cost and the steps' final values
+    /// `step_targets`.
+    pub fn with_mp(self, mp: MpMode, step_targets: [f64; 6]) -> Self {
+        Self {
+            mp,
+            step_targets,
+            ..self
+        }
+    }
+
     /// The controller's period (s): `control_period`, or the step.
     pub fn control_period(&self) -> f64 {
         self.control_period.unwrap_or(self.step)
     }
 
     /// Validates and returns the number of steps N.
-    pub fn steps(&self) -> Result<usize, ExperimentError> {
+    pub fn steps(&self) -> Result<usize, SimError> {
         let (h, t) = (self.step, self.duration);
         if !(h.is_finite() && h > 0.0) {
-            return Err(ExperimentError::invalid(
-                "step",
-                h,
-                "must be finite and > 0 (s)",
-            ));
+            return Err(SimError::invalid("step", h, "must be finite and > 0 (s)"));
         }
         if !(t.is_finite() && t >= h) {
-            return Err(ExperimentError::invalid(
+            return Err(SimError::invalid(
                 "duration",
                 t,
                 format!("must be finite and >= step ({h} s)"),
@@ -148,7 +193,7 @@ impl ClosedLoopSettings {
         }
         let n = (t / h + 1e-9).floor();
         if n > 1e9 {
-            return Err(ExperimentError::invalid(
+            return Err(SimError::invalid(
                 "duration",
                 t,
                 "more than 1e9 steps: use a larger step",
@@ -156,14 +201,14 @@ impl ClosedLoopSettings {
         }
         control_ratio(self.control_period, h)?;
         if !self.initial.is_finite() {
-            return Err(ExperimentError::invalid(
+            return Err(SimError::invalid(
                 "initial",
                 f64::NAN,
                 "the initial state must be finite",
             ));
         }
         if self.initial.eta[4].abs() >= FAIL_PITCH {
-            return Err(ExperimentError::invalid(
+            return Err(SimError::invalid(
                 "initial.theta",
                 self.initial.eta[4],
                 format!("must be inside the pitch envelope |theta| < {FAIL_PITCH} rad (85 deg)"),
@@ -311,7 +356,7 @@ pub fn run_closed_loop<D, C, O>(
     reference: &dyn Reference,
     settings: &ClosedLoopSettings,
     observer: &mut O,
-) -> Result<RunResult, ExperimentError>
+) -> Result<RunResult, SimError>
 where
     D: Disturbance + ?Sized,
     C: Controller + ?Sized,
@@ -347,6 +392,7 @@ where
 /// L ≥ `bound` and reports L: the candidate's cost is at least its bound, whatever the rest
 /// of the run would have done. Checked every [`CostBound::CHECK_EVERY`] samples.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct CostBound {
     /// The bound the objective is compared with.
     pub bound: f64,
@@ -361,13 +407,19 @@ impl CostBound {
     /// divisions; a stop comes at most this many samples late).
     pub const CHECK_EVERY: usize = 4;
 
-    /// The bound of a single run's cost.
-    pub fn of_one_run(bound: f64) -> Self {
+    /// The bound of one run of an objective that averages `divisor` runs, the earlier ones
+    /// of which sum to `prefix`.
+    pub fn new(bound: f64, prefix: f64, divisor: f64) -> Self {
         Self {
             bound,
-            prefix: 0.0,
-            divisor: 1.0,
+            prefix,
+            divisor,
         }
+    }
+
+    /// The bound of a single run's cost.
+    pub fn of_one_run(bound: f64) -> Self {
+        Self::new(bound, 0.0, 1.0)
     }
 
     /// The lower bound L of the objective given the lower bound `p` of the current run's
@@ -412,7 +464,7 @@ pub fn run_closed_loop_bounded<D, C>(
     reference: &dyn Reference,
     settings: &ClosedLoopSettings,
     bound: &CostBound,
-) -> Result<BoundedRun, ExperimentError>
+) -> Result<BoundedRun, SimError>
 where
     D: Disturbance + ?Sized,
     C: Controller + ?Sized,
@@ -433,7 +485,7 @@ where
 pub fn check_run<C: Controller + ?Sized>(
     controller: &C,
     settings: &ClosedLoopSettings,
-) -> Result<(), ExperimentError> {
+) -> Result<(), SimError> {
     preflight(controller, settings).map(|_| ())
 }
 
@@ -442,14 +494,14 @@ pub fn check_run<C: Controller + ?Sized>(
 fn preflight<C: Controller + ?Sized>(
     controller: &C,
     settings: &ClosedLoopSettings,
-) -> Result<(usize, usize, Rk4, MetricsAccumulator), ExperimentError> {
+) -> Result<(usize, usize, Rk4, MetricsAccumulator), SimError> {
     let n = settings.steps()?;
     let h = settings.step;
     let hold = control_ratio(settings.control_period, h)?;
     let cp = settings.control_period();
     let period = controller.period();
     if (period - cp).abs() > 1e-9 * cp || period.is_nan() {
-        return Err(ExperimentError::invalid(
+        return Err(SimError::invalid(
             "controller period",
             period,
             if settings.control_period.is_some() {
@@ -459,7 +511,7 @@ fn preflight<C: Controller + ?Sized>(
             },
         ));
     }
-    let rk4 = Rk4::new(h).map_err(|e| ExperimentError::invalid("step", h, e.to_string()))?;
+    let rk4 = Rk4::new(h).map_err(|e| SimError::invalid("step", h, e.to_string()))?;
     let acc = MetricsAccumulator::new(h, settings.settle_time)?
         .with_mp(settings.mp, settings.step_targets);
     Ok((n, hold, rk4, acc))
@@ -474,7 +526,7 @@ fn run_loop<D, C, O>(
     settings: &ClosedLoopSettings,
     observer: &mut O,
     bound: Option<&CostBound>,
-) -> Result<BoundedRun, ExperimentError>
+) -> Result<BoundedRun, SimError>
 where
     D: Disturbance + ?Sized,
     C: Controller + ?Sized,

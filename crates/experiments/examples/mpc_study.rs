@@ -1,12 +1,23 @@
-//! The QPSO-MPC budget study of `docs/baselines-mpc.md` (ignored: minutes of CPU).
+//! The QPSO-MPC budget study of `docs/baselines-mpc.md` (minutes of CPU), and one run
+//! printed in detail.
 //!
-//! `cargo test --release -p experiments --test mpc_study -- --ignored --nocapture`
+//! ```text
+//! cargo run --release -p experiments --example mpc_study -- budget [seeds] [configs]
+//! cargo run --release -p experiments --example mpc_study -- run [config] [seed]
+//! ```
 //!
-//! Environment: `MPC_SEEDS` (disturbance seeds, default 3), `MPC_CONFIGS` (a `;`-separated
-//! list of TOML snippets, each one configuration; default: the budget ladder).
+//! `budget`: per configuration, the undisturbed run (cost of eq. (58), peak position and
+//! attitude errors after 5 s, wall time) and the mean ± standard deviation of the cost over
+//! seeds 1..=`seeds` (default 3) of the `paper` preset. `configs` is a `;`-separated list of
+//! TOML snippets (`,` for newlines), each one configuration (a snippet containing `linear`
+//! runs the clarabel linear MPC); default: the ladder of 15, 20, 30 and 50 particles and
+//! iterations. `run`: one QPSO-MPC run with `config` (TOML, `,` for newlines; default the
+//! defaults) under seed `seed` of the `paper` preset (0, the default: no disturbance), its
+//! last 3 s every 0.1 s, and the controller's diagnostics.
 
 use auv_core::NoDisturbance;
 use auv_dynamics::Remus;
+use auv_sim::testing::peak_errors;
 use baselines::mpc::{LinearMpc, QpsoMpc, QpsoMpcParams};
 use disturbances::{DisturbanceConfig, Preset};
 use experiments::{ClosedLoopSettings, DEFAULT_TAU_MAX, Trajectory, run_closed_loop};
@@ -31,28 +42,30 @@ fn run(params: &QpsoMpcParams, linear: bool, disturbed: Option<u64>) -> (f64, f6
             run_closed_loop(&plant, &real.disturbance, &mut *c, &traj, &s, &mut ()).unwrap()
         }
     };
-    let m = &r.metrics;
-    let pos = m.peak_error.unwrap()[..3]
-        .iter()
-        .cloned()
-        .fold(0.0, f64::max);
-    let att = m.peak_error.unwrap()[3..]
-        .iter()
-        .cloned()
-        .fold(0.0, f64::max);
+    let (pos, att) = peak_errors(&r).unwrap_or((f64::NAN, f64::NAN));
     (r.cost(), pos, att, r.wall_time_s, r.diverged)
 }
 
-#[test]
-#[ignore]
-fn budget_study() {
-    let seeds: u64 = std::env::var("MPC_SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(3);
-    let configs: Vec<String> = match std::env::var("MPC_CONFIGS") {
-        Ok(s) => s.split(';').map(|c| c.trim().replace(',', "\n")).collect(),
-        Err(_) => [15, 20, 30, 50]
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let arg = |i: usize| args.get(i).map(String::as_str);
+    match arg(0) {
+        Some("budget") => budget_study(arg(1).and_then(|s| s.parse().ok()).unwrap_or(3), arg(2)),
+        Some("run") => one_run(
+            arg(1).unwrap_or_default(),
+            arg(2).and_then(|s| s.parse().ok()).unwrap_or(0),
+        ),
+        _ => {
+            eprintln!("usage: mpc_study budget [seeds] [configs] | mpc_study run [config] [seed]");
+            std::process::exit(2);
+        }
+    }
+}
+
+fn budget_study(seeds: u64, configs: Option<&str>) {
+    let configs: Vec<String> = match configs {
+        Some(s) => s.split(';').map(|c| c.trim().replace(',', "\n")).collect(),
+        None => [15, 20, 30, 50]
             .iter()
             .map(|n| format!("particles = {n}\niterations = {n}"))
             .collect(),
@@ -97,17 +110,9 @@ fn budget_study() {
     }
 }
 
-/// One run, printed: `MPC_CONFIG` (TOML, `,` for newlines), `MPC_SEED` (0 = calm).
-#[test]
-#[ignore]
-fn one_run() {
-    let cfg = std::env::var("MPC_CONFIG")
-        .unwrap_or_default()
-        .replace(',', "\n");
-    let seed: u64 = std::env::var("MPC_SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0);
+/// One run, printed: `config` (TOML, `,` for newlines), `seed` (0 = calm).
+fn one_run(config: &str, seed: u64) {
+    let cfg = config.replace(',', "\n");
     let p = QpsoMpcParams::from_toml_str(&cfg).expect("config");
     let nominal = Remus::prestero();
     let traj = Trajectory::by_name("paper").expect("trajectory");

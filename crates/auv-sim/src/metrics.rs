@@ -25,10 +25,9 @@
 //! t_s (default 5 s, spec §6.2): rms_j = √(mean over t_k ≥ t_s of e²_j,k) and
 //! peak_j = max over t_k ≥ t_s of |e_j,k|.
 
-use crate::ExperimentError;
-use crate::protocol::MpMode;
+use crate::SimError;
 use auv_core::{Eta, Tau, wrap_angle};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// |e_j(0)| below which a DOF counts as starting on its reference: Mp_j = 0 (spec §1.9).
@@ -42,6 +41,63 @@ pub const DEFAULT_SETTLE_TIME: f64 = 5.0;
 /// ζ = 0 and meaningless near it. 0.1 m / 0.1 rad (5.7°) is a tenth of case 1's depth step
 /// and about a seventh of its smallest attitude set-point (π/4 rad).
 pub const MP_LITERAL_MIN_OUTPUT: f64 = 0.1;
+
+/// Which overshoot Mp enters the cost J of paper eq. (58) (all three are always reported).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MpMode {
+    /// The robust overshoot of the initial offset (the default since the first closed loop):
+    /// Mp_j = 0 if |e_j(0)| < 1e-3, else 100·max(0, max_k(−sgn(e_j(0)) e_j,k))/|e_j(0)|.
+    /// Name `offset`.
+    #[default]
+    Offset,
+    /// The paper's printed formula Mp = (ζ_d − ζ)/ζ × 100 %, as far as it is defined:
+    /// Mp_j = max(0, max over the samples with |ζ_j,k| ≥ [`MP_LITERAL_MIN_OUTPUT`] of
+    /// 100·e_j,k/|ζ_j,k|), with ζ the measured η and e = η_d − η (angles wrapped); 0 when no
+    /// sample qualifies. Name `literal`.
+    Literal,
+    /// Percent overshoot of a step response: for each DOF whose reference is a step from 0 to
+    /// a final value F_j ≠ 0 ([`Trajectory::step_targets`]: z, φ, θ, ψ of `paper`; z, ψ of
+    /// `straight`; z of `spiral`), Mp_j = 100·max(0, max_k (ζ_j,k − F_j)·sgn(F_j))/|F_j|
+    /// (angle differences wrapped); 0 for the other DOFs. Name `textbook`.
+    ///
+    /// [`Trajectory::step_targets`]: crate::Trajectory::step_targets
+    Textbook,
+}
+
+impl MpMode {
+    /// The accepted names, in declaration order.
+    pub const NAMES: &'static [&'static str] = &["offset", "literal", "textbook"];
+
+    /// The name (as on the command line and in serde).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Offset => "offset",
+            Self::Literal => "literal",
+            Self::Textbook => "textbook",
+        }
+    }
+}
+
+impl std::str::FromStr for MpMode {
+    type Err = SimError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        [Self::Offset, Self::Literal, Self::Textbook]
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| SimError::UnknownName {
+                what: "Mp mode",
+                name: s.to_string(),
+                allowed: Self::NAMES.join(", "),
+            })
+    }
+}
+
+impl std::fmt::Display for MpMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// The metrics of one run (per DOF in the order x, y, z, φ, θ, ψ; forces X, Y, Z, K, M, N).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -142,16 +198,16 @@ pub struct MetricsAccumulator {
 impl MetricsAccumulator {
     /// An accumulator for samples `step` seconds apart (finite, > 0), RMS and peak errors
     /// taken from `settle_time` on (finite, ≥ 0).
-    pub fn new(step: f64, settle_time: f64) -> Result<Self, ExperimentError> {
+    pub fn new(step: f64, settle_time: f64) -> Result<Self, SimError> {
         if !(step.is_finite() && step > 0.0) {
-            return Err(ExperimentError::invalid(
+            return Err(SimError::invalid(
                 "step",
                 step,
                 "must be finite and > 0 (s)",
             ));
         }
         if !(settle_time.is_finite() && settle_time >= 0.0) {
-            return Err(ExperimentError::invalid(
+            return Err(SimError::invalid(
                 "settle_time",
                 settle_time,
                 "must be finite and >= 0 (s)",

@@ -7,7 +7,7 @@
 //! reference simply continues (the figure-eight and the spiral keep going, the line keeps
 //! its course, the filtered steps stay at their final values).
 
-use crate::ExperimentError;
+use crate::SimError;
 use auv_core::{Eta, Reference, ReferencePoint, wrap_angle};
 use auv_dynamics::VehicleState;
 use auv_dynamics::kinematics::fast_sin_cos;
@@ -21,7 +21,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4, PI, TAU};
 /// slower than the yardstick loop (1/ω = 0.2 s at ω = 5 rad/s), so the step is trackable;
 /// (iii) its largest acceleration A/τ² (at t = 0: 4 m/s² for the 1-m depth step,
 /// 4.2 rad/s² for the 60° roll step) stays within the default force limits
-/// ([`crate::DEFAULT_TAU_MAX`], whose margin is measured with these references).
+/// ([`auv_dynamics::DEFAULT_TAU_MAX`], whose margin is measured with these references).
 pub const DEFAULT_PREFILTER_TAU: f64 = 0.5;
 
 /// Duration (s) of the paper's case 1 (eq. 59–61) and of the straight line.
@@ -46,9 +46,9 @@ pub struct Prefilter {
 
 impl Prefilter {
     /// A prefilter of time constant `tau` (s), finite and ≥ 0 (0: no filter).
-    pub fn new(tau: f64) -> Result<Self, ExperimentError> {
+    pub fn new(tau: f64) -> Result<Self, SimError> {
         if !(tau.is_finite() && tau >= 0.0) {
-            return Err(ExperimentError::invalid(
+            return Err(SimError::invalid(
                 "prefilter_tau",
                 tau,
                 "must be finite and >= 0 (s)",
@@ -352,12 +352,12 @@ pub enum Trajectory {
 impl Trajectory {
     /// `paper`, `straight` or `spiral`, with the default prefilter; any other name is an
     /// error that lists the allowed ones.
-    pub fn by_name(name: &str) -> Result<Self, ExperimentError> {
+    pub fn by_name(name: &str) -> Result<Self, SimError> {
         Self::by_name_with(name, Prefilter::default())
     }
 
     /// As [`Trajectory::by_name`] with a chosen step prefilter.
-    pub fn by_name_with(name: &str, prefilter: Prefilter) -> Result<Self, ExperimentError> {
+    pub fn by_name_with(name: &str, prefilter: Prefilter) -> Result<Self, SimError> {
         match name {
             "paper" => Ok(Self::Paper(PaperCase1::new(prefilter))),
             "straight" => Ok(Self::Straight(StraightLine {
@@ -368,7 +368,7 @@ impl Trajectory {
                 prefilter,
                 ..Spiral::default()
             })),
-            _ => Err(ExperimentError::UnknownName {
+            _ => Err(SimError::UnknownName {
                 what: "trajectory",
                 name: name.to_string(),
                 allowed: TRAJECTORY_NAMES.join(", "),

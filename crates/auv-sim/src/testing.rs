@@ -1,0 +1,196 @@
+//! Support for controller tests: a set-point reference and the tracking check that every
+//! controller's closed-loop tests apply.
+//!
+//! A controller crate's tests dev-depend on `auv-sim` and run the real references and the
+//! real loop ([`crate::run_closed_loop`]) instead of local copies:
+//!
+//! ```
+//! use auv_core::{Eta, Reference};
+//! use auv_sim::testing::Hold;
+//!
+//! let p = Hold(Eta::new(1.0, 0.0, 2.0, 0.0, 0.0, 0.5)).at(3.0);
+//! assert_eq!(p.eta[2], 2.0);
+//! assert_eq!(p.eta_dot, Eta::zeros());
+//! ```
+
+use crate::closed_loop::{RunResult, TraceRecorder};
+use auv_core::{Eta, Reference, ReferencePoint, Tau};
+
+/// A fixed set-point η_d (η̇_d = η̈_d = 0 at every t), for one-step tests of a control law.
+/// Its nominal duration is 1 s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hold(pub Eta);
+
+impl Reference for Hold {
+    #[inline]
+    fn at(&self, _t: f64) -> ReferencePoint {
+        ReferencePoint {
+            eta: self.0,
+            eta_dot: Eta::zeros(),
+            eta_ddot: Eta::zeros(),
+        }
+    }
+    fn duration(&self) -> f64 {
+        1.0
+    }
+    fn name(&self) -> &str {
+        "hold"
+    }
+}
+
+/// What a tracking run must achieve ([`assert_tracks`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingLimits {
+    /// Bound on the peak position error after the settling time (m), each of x, y, z.
+    pub position: f64,
+    /// Bound on the peak attitude error after the settling time (rad), each of φ, θ, ψ.
+    pub attitude: f64,
+    /// Bound on the fraction of control steps flagged saturated.
+    pub saturation: f64,
+}
+
+impl TrackingLimits {
+    /// The acceptance of auvlab's controllers on an undisturbed reference: after 5 s every
+    /// position error below 5 cm, every attitude error below 3°, at most 10 % of the steps
+    /// saturated.
+    pub const ACCEPTANCE: Self = Self {
+        position: 0.05,
+        attitude: 3.0 * std::f64::consts::PI / 180.0,
+        saturation: 0.1,
+    };
+}
+
+/// The largest peak error after the settling time over (x, y, z) (m) and over (φ, θ, ψ)
+/// (rad), `None` when the run has no sample after it.
+pub fn peak_errors(result: &RunResult) -> Option<(f64, f64)> {
+    let p = result.metrics.peak_error?;
+    let max = |s: &[f64]| s.iter().copied().fold(0.0, f64::max);
+    Some((max(&p[..3]), max(&p[3..])))
+}
+
+/// Asserts that the run `name` tracked within `limits`: it did not diverge, each peak error
+/// after the settling time is below its bound, the saturated fraction is below its bound,
+/// and at every recorded sample of `trace` the state is finite and τ is finite and within
+/// `tau_max` (to 1e-12 relative). Panics with the offending figure otherwise (test support).
+pub fn assert_tracks(
+    name: &str,
+    result: &RunResult,
+    trace: &TraceRecorder,
+    tau_max: &Tau,
+    limits: &TrackingLimits,
+) {
+    assert!(!result.diverged, "{name}: diverged: {:?}", result.reason);
+    let peak = result
+        .metrics
+        .peak_error
+        .unwrap_or_else(|| panic!("{name}: no sample after the settling time"));
+    for (j, e) in peak.iter().enumerate() {
+        let (bound, unit) = if j < 3 {
+            (limits.position, "m")
+        } else {
+            (limits.attitude, "rad")
+        };
+        assert!(
+            *e < bound,
+            "{name} dof {j}: peak error {e} {unit} >= {bound}"
+        );
+    }
+    let sat = result.metrics.saturation_fraction;
+    assert!(sat < limits.saturation, "{name}: saturated {sat}");
+    assert!(!trace.rows.is_empty(), "{name}: empty trace");
+    for row in &trace.rows {
+        assert!(row.state.is_finite(), "{name}: state at t = {}", row.t);
+        for i in 0..6 {
+            let v = row.tau[i];
+            assert!(
+                v.is_finite() && v.abs() <= tau_max[i] * (1.0 + 1e-12),
+                "{name}: tau[{i}] = {v} at t = {} (limit {})",
+                row.t,
+                tau_max[i]
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ClosedLoopSettings, run_closed_loop};
+    use auv_core::{ControlInput, ControlOutput, Controller, Measurement, NoDisturbance};
+    use auv_dynamics::Remus;
+
+    /// A constant force.
+    struct Constant(Tau);
+    impl Controller for Constant {
+        fn control(&mut self, _t: f64, _m: &Measurement, _r: &dyn Reference) -> ControlOutput {
+            ControlOutput {
+                input: ControlInput::Generalized(self.0),
+                saturated: false,
+            }
+        }
+        fn reset(&mut self) {}
+        fn period(&self) -> f64 {
+            0.01
+        }
+        fn name(&self) -> &str {
+            "constant"
+        }
+    }
+
+    fn run(reference: &Hold, tau: Tau) -> (RunResult, TraceRecorder) {
+        let settings =
+            ClosedLoopSettings::for_trajectory(&crate::Trajectory::by_name("paper").unwrap())
+                .with_duration(6.0);
+        let mut trace = TraceRecorder::default();
+        let r = run_closed_loop(
+            &Remus::prestero(),
+            &NoDisturbance,
+            &mut Constant(tau),
+            reference,
+            &settings,
+            &mut trace,
+        )
+        .unwrap();
+        (r, trace)
+    }
+
+    #[test]
+    fn a_vehicle_at_rest_on_its_set_point_tracks() {
+        // At rest at the origin with τ = 0, the errors from η_d = 0 are the vehicle's slow
+        // buoyant drift only.
+        let (r, trace) = run(&Hold(Eta::zeros()), Tau::zeros());
+        let (pos, att) = peak_errors(&r).unwrap();
+        assert!(pos < 1.0 && att < 0.2, "{pos} {att}");
+        let loose = TrackingLimits {
+            position: 1.0,
+            attitude: 0.2,
+            ..TrackingLimits::ACCEPTANCE
+        };
+        assert_tracks("rest", &r, &trace, &Tau::repeat(1.0), &loose);
+    }
+
+    #[test]
+    #[should_panic(expected = "dof 0")]
+    fn an_offset_set_point_fails_the_check() {
+        let (r, trace) = run(&Hold(Eta::new(10.0, 0.0, 0.0, 0.0, 0.0, 0.0)), Tau::zeros());
+        assert_tracks(
+            "offset",
+            &r,
+            &trace,
+            &Tau::repeat(1.0),
+            &TrackingLimits::ACCEPTANCE,
+        );
+    }
+
+    #[test]
+    #[should_panic(expected = "tau[0]")]
+    fn a_force_beyond_the_limits_fails_the_check() {
+        let (r, trace) = run(&Hold(Eta::zeros()), Tau::new(1e-6, 0.0, 0.0, 0.0, 0.0, 0.0));
+        let loose = TrackingLimits {
+            position: 1.0,
+            attitude: 0.2,
+            ..TrackingLimits::ACCEPTANCE
+        };
+        assert_tracks("force", &r, &trace, &Tau::repeat(1e-7), &loose);
+    }
+}
