@@ -44,7 +44,8 @@ const HELP: &str = "cargo xtask <task>
 
 tasks:
   ci             cargo fmt --check, clippy --workspace --all-targets -D warnings, cargo test --workspace --locked,
-                 slurm-test --dev, reproduce --quick into out/ci-reproduce and its browser check
+                 the test of examples/own-controller (outside the workspace), the MSRV build (Rust 1.89, when
+                 installed), slurm-test --dev, reproduce --quick into out/ci-reproduce and its browser check
                  (what .ci/run does)
   bench [NAME]   run the criterion benches (all, or the bench target NAME) and print the medians
   run-default    run the README's main job: reproduce --quick (every study, figure, table and the report)
@@ -101,6 +102,8 @@ fn ci(root: &Path) -> Result<()> {
         ],
     )?;
     cargo(root, &["test", "--workspace", "--locked"])?;
+    example_outside_workspace(root)?;
+    msrv_build(root)?;
     slurm::slurm_test(root, true)?;
     let out = root.join("out/ci-reproduce");
     let s = |a: &str| a.to_string();
@@ -113,6 +116,68 @@ fn ci(root: &Path) -> Result<()> {
             root.join("out/ci-browser-check").display().to_string(),
         ],
     )
+}
+
+/// Tests `examples/own-controller`, a crate outside the workspace that depends on the
+/// library crates by path (its own Cargo.lock, built in the workspace's target folder).
+fn example_outside_workspace(root: &Path) -> Result<()> {
+    let args = [
+        "test",
+        "--locked",
+        "--manifest-path",
+        "examples/own-controller/Cargo.toml",
+    ];
+    eprintln!("$ CARGO_TARGET_DIR=target cargo {}", args.join(" "));
+    let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+        .args(args)
+        .env("CARGO_TARGET_DIR", root.join("target"))
+        .current_dir(root)
+        .status()
+        .context("cannot start cargo test for examples/own-controller")?;
+    if !status.success() {
+        bail!("the example outside the workspace failed ({status})");
+    }
+    Ok(())
+}
+
+/// Builds the workspace with the toolchain of its `rust-version` (1.89) when rustup has it;
+/// says so when it is skipped. Clippy's `incompatible_msrv` lint (run above) checks the
+/// standard-library items against the same version on any toolchain.
+fn msrv_build(root: &Path) -> Result<()> {
+    const MSRV: &str = "1.89";
+    let listed = Command::new("rustup")
+        .args(["toolchain", "list"])
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).into_owned())
+        .unwrap_or_default();
+    if !listed.lines().any(|l| l.starts_with(MSRV)) {
+        eprintln!(
+            "MSRV build SKIPPED: the {MSRV} toolchain is not installed \
+             (`rustup toolchain install {MSRV}`); clippy's incompatible_msrv lint still ran"
+        );
+        return Ok(());
+    }
+    eprintln!("$ rustup run {MSRV} cargo check --workspace --all-targets --locked");
+    let status = Command::new("rustup")
+        .args([
+            "run",
+            MSRV,
+            "cargo",
+            "check",
+            "--workspace",
+            "--all-targets",
+            "--locked",
+        ])
+        .env("CARGO_TARGET_DIR", root.join("target/msrv"))
+        .env_remove("RUSTUP_TOOLCHAIN")
+        .env_remove("RUSTC")
+        .current_dir(root)
+        .status()
+        .context("cannot start the MSRV build")?;
+    if !status.success() {
+        bail!("the workspace does not build with Rust {MSRV} ({status})");
+    }
+    Ok(())
 }
 
 fn bench(root: &Path, name: Option<&str>) -> Result<()> {

@@ -15,11 +15,7 @@ impl Rk4 {
     /// RK4 with step `h` (s). `h` must be finite and positive.
     pub fn new(h: f64) -> Result<Self, CoreError> {
         if !(h.is_finite() && h > 0.0) {
-            return Err(CoreError::InvalidSetting {
-                field: "step",
-                value: h,
-                rule: "must be finite and > 0",
-            });
+            return Err(CoreError::invalid("step", h, "must be finite and > 0"));
         }
         Ok(Self { h })
     }
@@ -50,6 +46,7 @@ impl Rk4 {
 
 /// Settings of [`DormandPrince45`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct DormandPrinceSettings {
     /// Relative tolerance per component.
     pub rtol: f64,
@@ -75,6 +72,23 @@ impl Default for DormandPrinceSettings {
             h_max: 0.1,
             max_steps: 10_000_000,
         }
+    }
+}
+
+impl DormandPrinceSettings {
+    /// These settings with relative tolerance `rtol` and absolute tolerance `atol`.
+    ///
+    /// ```
+    /// use auv_core::DormandPrinceSettings;
+    ///
+    /// let s = DormandPrinceSettings::default().with_tolerances(1e-13, 1e-14);
+    /// assert_eq!((s.rtol, s.atol), (1e-13, 1e-14));
+    /// ```
+    #[must_use]
+    pub fn with_tolerances(mut self, rtol: f64, atol: f64) -> Self {
+        self.rtol = rtol;
+        self.atol = atol;
+        self
     }
 }
 
@@ -136,11 +150,7 @@ impl DormandPrince45 {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(CoreError::InvalidSetting {
-                    field,
-                    value: v,
-                    rule: "must be finite and > 0",
-                })
+                Err(CoreError::invalid(field, v, "must be finite and > 0"))
             }
         };
         check("rtol", settings.rtol)?;
@@ -171,11 +181,11 @@ impl DormandPrince45 {
         stats.evaluations += 1;
         for &t_out in times {
             if t_out < t {
-                return Err(CoreError::InvalidSetting {
-                    field: "times",
-                    value: t_out,
-                    rule: "output times must be non-decreasing and not before t0",
-                });
+                return Err(CoreError::invalid(
+                    "times",
+                    t_out,
+                    "output times must be non-decreasing and not before t0",
+                ));
             }
             while t < t_out {
                 if stats.accepted + stats.rejected >= s.max_steps {

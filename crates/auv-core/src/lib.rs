@@ -29,7 +29,7 @@ pub use control::{
 pub use environment::{
     Disturbance, Disturbed, Environment, NoDisturbance, VehicleDynamics, VehicleSnapshot,
 };
-pub use error::CoreError;
+pub use error::{CoreError, Error, InvalidValue, OutOfBounds, Result, WrongLength};
 pub use input::{ActuatorCommand, ControlInput, InputLimits, saturate_demand, saturate_direction};
 pub use integrate::{DormandPrince45, DormandPrinceSettings, Rk4};
 pub use state::StateVector;

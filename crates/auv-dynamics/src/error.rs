@@ -1,14 +1,37 @@
 //! The one error type of this crate.
 
+use std::borrow::Cow;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use auv_core::{CoreError, InvalidValue};
 use thiserror::Error;
 
 /// What can go wrong when building or running the vehicle model.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, Error)]
 #[non_exhaustive]
 pub enum DynamicsError {
-    /// A vehicle file could not be read or parsed (missing or unknown field, wrong type).
+    /// A vehicle file that does not parse (missing or unknown field, wrong type); the cause
+    /// is the TOML parser's error, shown in the message.
     #[error("vehicle file: {0}")]
-    VehicleFile(String),
+    VehicleToml(toml::de::Error),
+    /// A vehicle file that cannot be read from disk; the cause is shown in the message.
+    #[error("vehicle file: cannot read {}: {cause}", path.display())]
+    VehicleFileRead {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        cause: Arc<std::io::Error>,
+    },
+    /// A vehicle file read from disk whose contents are rejected (it does not parse, or a
+    /// value breaks its rule); the cause is shown in the message.
+    #[error("vehicle file: {}: {cause}", path.display())]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// Why its contents are rejected.
+        cause: Box<DynamicsError>,
+    },
     /// A vehicle name that is not one of the embedded vehicles.
     #[error("unknown vehicle {name:?} (allowed names: {allowed})")]
     UnknownVehicle {
@@ -18,15 +41,11 @@ pub enum DynamicsError {
         allowed: String,
     },
     /// A value breaks a rule.
-    #[error("invalid {field} = {value}: {rule}")]
-    Invalid {
-        /// The field's name.
-        field: String,
-        /// The offending value.
-        value: f64,
-        /// The rule it breaks.
-        rule: String,
-    },
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
+    /// The integrator refused its settings.
+    #[error(transparent)]
+    Core(#[from] CoreError),
     /// The mass matrix M_s of eq. (A.1) is not positive definite.
     #[error(
         "mass matrix M_s (eq. A.1) is not positive definite: check mass, inertias and added-mass coefficients"
@@ -55,12 +74,33 @@ pub enum DynamicsError {
 }
 
 impl DynamicsError {
-    /// An [`DynamicsError::Invalid`] for `field`.
-    pub fn invalid(field: impl Into<String>, value: f64, rule: impl Into<String>) -> Self {
-        Self::Invalid {
-            field: field.into(),
-            value,
-            rule: rule.into(),
+    /// A [`DynamicsError::Invalid`]: `field = value` breaks `rule`.
+    pub fn invalid(
+        field: impl Into<Cow<'static, str>>,
+        value: f64,
+        rule: impl Into<Cow<'static, str>>,
+    ) -> Self {
+        Self::Invalid(InvalidValue::new(field, value, rule))
+    }
+
+    /// The value error behind this error, if it is one (also inside a vehicle file).
+    pub fn invalid_value(&self) -> Option<&InvalidValue> {
+        match self {
+            Self::Invalid(v) | Self::Core(CoreError::Invalid(v)) => Some(v),
+            Self::InFile { cause, .. } => cause.invalid_value(),
+            _ => None,
         }
     }
 }
+
+impl From<toml::de::Error> for DynamicsError {
+    fn from(e: toml::de::Error) -> Self {
+        Self::VehicleToml(e)
+    }
+}
+
+/// The crate's error under the name every auvlab crate gives it.
+pub type Error = DynamicsError;
+
+/// `Result` with this crate's [`Error`] as the default error type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -33,7 +33,7 @@ mod params;
 pub mod sim;
 
 pub use auv_core::{ActuatorCommand, ControlInput, InputLimits};
-pub use error::DynamicsError;
+pub use error::{DynamicsError, Error, Result};
 pub use forms::{EulerForm, QuaternionForm, VehicleState};
 pub use model::{BodyCurrent, Remus, body_current};
 pub use params::{PRESTERO_REMUS_TOML, PRESTERO_YVV131_TOML, RemusParams, VEHICLE_NAMES};

@@ -202,19 +202,21 @@ impl RemusParams {
 
     /// Parses and validates a vehicle file.
     pub fn from_toml_str(text: &str) -> Result<Self, DynamicsError> {
-        let p: RemusParams =
-            toml::from_str(text).map_err(|e| DynamicsError::VehicleFile(e.to_string()))?;
+        let p: RemusParams = toml::from_str(text)?;
         p.validate()?;
         Ok(p)
     }
 
     /// Reads, parses and validates a vehicle file from disk.
     pub fn from_file(path: &std::path::Path) -> Result<Self, DynamicsError> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            DynamicsError::VehicleFile(format!("cannot read {}: {e}", path.display()))
+        let text = std::fs::read_to_string(path).map_err(|e| DynamicsError::VehicleFileRead {
+            path: path.to_path_buf(),
+            cause: std::sync::Arc::new(e),
         })?;
-        Self::from_toml_str(&text)
-            .map_err(|e| DynamicsError::VehicleFile(format!("{}: {e}", path.display())))
+        Self::from_toml_str(&text).map_err(|e| DynamicsError::InFile {
+            path: path.to_path_buf(),
+            cause: Box::new(e),
+        })
     }
 
     /// All numeric fields with their names, in file order.

@@ -158,8 +158,7 @@ pub fn simulate_open_loop_streamed<D: Disturbance + ?Sized>(
     check_state(initial, 0.0, pitch_limit)?;
     let form = QuaternionForm(model);
     let plant = Disturbed::new(&form, disturbance);
-    let rk4 = Rk4::new(timing.step)
-        .map_err(|e| DynamicsError::invalid("step", timing.step, e.to_string()))?;
+    let rk4 = Rk4::new(timing.step)?;
     let sin_limit = pitch_limit.sin();
     if emit(&Sample {
         t: 0.0,

@@ -99,12 +99,8 @@ fn rk4_converges_with_order_four() {
     )
     .to_euler_vector();
     let t_end = 4.0;
-    let dp = DormandPrince45::new(DormandPrinceSettings {
-        rtol: 1e-13,
-        atol: 1e-14,
-        ..Default::default()
-    })
-    .unwrap();
+    let dp = DormandPrince45::new(DormandPrinceSettings::default().with_tolerances(1e-13, 1e-14))
+        .unwrap();
     let (truth, _) = dp.solve_at(&form, 0.0, &x0, &input, &[t_end]).unwrap();
     let err = |h: f64| {
         let rk = Rk4::new(h).unwrap();

@@ -34,15 +34,17 @@ pub enum PlotError {
     /// An option that is not valid (names the option).
     #[error("{0}")]
     Input(String),
-    /// Reading or writing a file failed.
-    #[error("{}: {message}", path.display())]
+    /// Reading or writing a file failed; the operating system's error is shown in the
+    /// message.
+    #[error("{}: {cause}", path.display())]
     Io {
         /// The path.
         path: PathBuf,
-        /// The operating system's message.
-        message: String,
+        /// The operating system's error.
+        cause: std::io::Error,
     },
-    /// The drawing library failed.
+    /// The drawing library failed (its error type is generic over the drawing backend, so
+    /// its message is kept).
     #[error("drawing {figure}: {message}")]
     Draw {
         /// The figure.
@@ -67,14 +69,20 @@ impl PlotError {
         }
     }
 
-    /// An I/O error on `path`.
-    pub fn io(path: impl Into<PathBuf>, e: impl std::fmt::Display) -> Self {
+    /// An I/O error on `path` (a [`csv::Error`] converts into one).
+    pub fn io(path: impl Into<PathBuf>, e: impl Into<std::io::Error>) -> Self {
         PlotError::Io {
             path: path.into(),
-            message: e.to_string(),
+            cause: e.into(),
         }
     }
 }
+
+/// The crate's error under the name every auvlab crate gives it.
+pub type Error = PlotError;
+
+/// `Result` with this crate's [`Error`] as the default error type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// A drawing-library error as a [`PlotError::Draw`] (the figure is named by the caller).
 pub(crate) fn draw_err(e: impl std::fmt::Display) -> PlotError {

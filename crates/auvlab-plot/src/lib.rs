@@ -25,7 +25,7 @@ pub mod tables;
 pub use draw::{
     CONTROLLERS, Rendered, algorithm_colour, controller_colour, controller_label, quantile_sorted,
 };
-pub use error::PlotError;
+pub use error::{Error, PlotError, Result};
 pub use figures::tracking::{Run, TrackingData, read_series};
 
 use bathymetry::{Grid, Origin, Seafloor};

@@ -98,6 +98,12 @@ pub enum StatsError {
     },
 }
 
+/// The crate's error under the name every auvlab crate gives it.
+pub type Error = StatsError;
+
+/// `Result` with this crate's [`Error`] as the default error type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
 /// Checks that `x` has at least `min` values, all finite.
 pub(crate) fn check_sample(arg: &'static str, x: &[f64], min: usize) -> Result<(), StatsError> {
     if x.len() < min {

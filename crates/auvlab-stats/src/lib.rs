@@ -71,7 +71,7 @@ pub use bootstrap::{
     mean_difference,
 };
 pub use describe::{Describe, describe, quantile};
-pub use error::StatsError;
+pub use error::{Error, Result, StatsError};
 pub use friedman::{Friedman, Pairwise, friedman, friedman_pairwise};
 pub use multiple::{holm, holm_checked};
 pub use range::{nemenyi_critical_difference, studentized_range_cdf, studentized_range_quantile};

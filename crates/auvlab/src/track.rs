@@ -10,7 +10,7 @@
 use crate::InputError;
 use crate::simulate::fmt_f64;
 use anyhow::Context;
-use auv_core::{DOF_NAMES, Tau};
+use auv_core::{DOF_NAMES, InvalidValue, Tau};
 use auv_dynamics::Remus;
 use disturbances::Preset;
 use experiments::closed_loop::DEFAULT_STEP;
@@ -211,9 +211,9 @@ pub(crate) fn vehicle(arg: &str) -> anyhow::Result<Remus> {
 /// An experiments error as an input error, naming the flag for the protocol's fields.
 fn input_error(e: ExperimentError) -> anyhow::Error {
     match e {
-        ExperimentError::Invalid { field, value, rule }
-            if field == "prefilter" || field == "control_period" =>
-        {
+        ExperimentError::Invalid(InvalidValue {
+            field, value, rule, ..
+        }) if field == "prefilter" || field == "control_period" => {
             InputError::from_display(format!(
                 "--{}: invalid value {value}: {rule}",
                 field.replace('_', "-")

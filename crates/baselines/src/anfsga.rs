@@ -169,6 +169,7 @@ pub enum ApproximatorInputs {
 
 /// Everything about ANFSGA that the GA does not tune.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct AnfsgaSettings {
     /// Control period (s); θ is integrated by explicit Euler at this period.
     pub period: f64,
@@ -255,12 +256,8 @@ impl AnfsgaSettings {
     }
 }
 
-fn setting_err(field: &str, value: f64, rule: &str) -> BaselineError {
-    BaselineError::Setting {
-        field: field.into(),
-        value,
-        rule: rule.into(),
-    }
+fn setting_err(field: &str, value: f64, rule: &'static str) -> BaselineError {
+    BaselineError::invalid(field.to_owned(), value, rule)
 }
 
 pub(crate) fn positive(field: &str, v: f64) -> Result<(), BaselineError> {

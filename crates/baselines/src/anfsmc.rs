@@ -155,6 +155,7 @@ impl AnfsmcParams {
 
 /// Everything about ANFSMC that is not tuned.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct AnfsmcSettings {
     /// Control period (s); w is integrated by explicit Euler at this period.
     pub period: f64,

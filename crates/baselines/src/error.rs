@@ -1,43 +1,25 @@
 //! The one error type of this crate.
 
+use std::borrow::Cow;
+use std::sync::Arc;
+
+use auv_core::{InvalidValue, OutOfBounds, WrongLength};
+use clarabel::solver::{DefaultSettingsBuilderError, SolverError, SolverStatus};
 use thiserror::Error;
 
-/// What can go wrong when configuring a baseline controller.
-#[derive(Debug, Clone, PartialEq, Error)]
+/// What can go wrong when configuring or running a baseline controller.
+#[derive(Debug, Clone, Error)]
 #[non_exhaustive]
 pub enum BaselineError {
     /// A tunable parameter outside its bounds (or non-finite).
-    #[error("parameter {name} = {value} is outside its bounds [{lower}, {upper}]")]
-    OutOfBounds {
-        /// The parameter's name (`lambda_x`, …).
-        name: String,
-        /// The value.
-        value: f64,
-        /// Lower bound.
-        lower: f64,
-        /// Upper bound.
-        upper: f64,
-    },
+    #[error(transparent)]
+    OutOfBounds(#[from] OutOfBounds),
     /// A setting outside its allowed range.
-    #[error("setting {field} = {value}: {rule}")]
-    Setting {
-        /// The setting's name (`horizon`, `w_u`, …).
-        field: String,
-        /// The value.
-        value: f64,
-        /// The rule it breaks.
-        rule: String,
-    },
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
     /// A vector of the wrong length.
-    #[error("{field} has length {got}, expected {expected}")]
-    Length {
-        /// Which vector.
-        field: String,
-        /// Expected length.
-        expected: usize,
-        /// Actual length.
-        got: usize,
-    },
+    #[error(transparent)]
+    Length(#[from] WrongLength),
     /// A fuzzy system that cannot work: an empty rule base, membership functions that leave
     /// part of the input range uncovered, a rule naming a set that does not exist.
     #[error("fuzzy system {field}: {message}")]
@@ -47,10 +29,73 @@ pub enum BaselineError {
         /// What is wrong.
         message: String,
     },
-    /// A parameter file that cannot be read (unknown key, wrong type).
+    /// A parameter file that does not parse as TOML; the parser's error is shown in the
+    /// message.
+    #[error("parameter file: {0}")]
+    ParamsToml(toml::de::Error),
+    /// A parameter file whose keys or values are wrong (an unknown parameter, a value that
+    /// is not a number); the message names the key.
     #[error("parameter file: {0}")]
     ParamsFile(String),
-    /// The MPC's QP solver failed.
+    /// The QPSO optimiser behind the MPC refused its problem or settings; its error is shown
+    /// in the message.
     #[error("QP solver: {0}")]
-    Solver(String),
+    Optimiser(metaheuristics::Error),
+    /// The Gauss–Newton linearisation of the MPC's horizon is not finite (`what` says which
+    /// part).
+    #[error("QP solver: {what}")]
+    Linearisation {
+        /// Which prediction was not finite.
+        what: &'static str,
+    },
+    /// clarabel refused the linear MPC's QP; its error is shown in the message.
+    #[error("QP solver: {0}")]
+    Clarabel(Arc<SolverError>),
+    /// clarabel refused its settings; its error is shown in the message.
+    #[error("QP solver: {0}")]
+    ClarabelSettings(Arc<DefaultSettingsBuilderError>),
+    /// clarabel ended without a solution.
+    #[error("QP solver: clarabel status {0:?}")]
+    ClarabelStatus(SolverStatus),
 }
+
+impl BaselineError {
+    /// A [`BaselineError::Invalid`]: `field = value` breaks `rule`.
+    pub fn invalid(
+        field: impl Into<Cow<'static, str>>,
+        value: f64,
+        rule: impl Into<Cow<'static, str>>,
+    ) -> Self {
+        Self::Invalid(InvalidValue::new(field, value, rule))
+    }
+}
+
+impl From<toml::de::Error> for BaselineError {
+    fn from(e: toml::de::Error) -> Self {
+        Self::ParamsToml(e)
+    }
+}
+
+impl From<metaheuristics::Error> for BaselineError {
+    fn from(e: metaheuristics::Error) -> Self {
+        Self::Optimiser(e)
+    }
+}
+
+impl From<SolverError> for BaselineError {
+    fn from(e: SolverError) -> Self {
+        Self::Clarabel(Arc::new(e))
+    }
+}
+
+impl From<DefaultSettingsBuilderError> for BaselineError {
+    fn from(e: DefaultSettingsBuilderError) -> Self {
+        Self::ClarabelSettings(Arc::new(e))
+    }
+}
+
+/// The crate's error under the name every auvlab crate gives it.
+pub type Error = BaselineError;
+
+/// `Result` with this crate's [`Error`] as the default error type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

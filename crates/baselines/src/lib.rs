@@ -24,7 +24,4 @@ pub mod fuzzy;
 pub mod mpc;
 mod params_table;
 
-pub use error::BaselineError;
-
-/// The crate's error type under its conventional name.
-pub type Error = BaselineError;
+pub use error::{BaselineError, Error, Result};

@@ -4,6 +4,8 @@
 //! [`auv_core::PARAMS_FILE_METADATA_KEYS`] are ignored, an unknown key or a non-number is an
 //! error naming it).
 
+use auv_core::{OutOfBounds, WrongLength};
+
 use crate::BaselineError;
 use auv_core::{DOF_NAMES, ParamBound};
 
@@ -23,20 +25,11 @@ pub(crate) fn check(
     bounds: &[ParamBound],
 ) -> Result<(), BaselineError> {
     if values.len() != names.len() {
-        return Err(BaselineError::Length {
-            field: "params".into(),
-            expected: names.len(),
-            got: values.len(),
-        });
+        return Err(WrongLength::new("params", names.len(), values.len()).into());
     }
     for ((&x, name), b) in values.iter().zip(names).zip(bounds) {
         if !b.contains(x) {
-            return Err(BaselineError::OutOfBounds {
-                name: name.clone(),
-                value: x,
-                lower: b.lower,
-                upper: b.upper,
-            });
+            return Err(OutOfBounds::new(name.clone(), x, b.lower, b.upper).into());
         }
     }
     Ok(())
@@ -78,7 +71,7 @@ pub(crate) fn read(
 
 /// Parses TOML text into a table.
 pub(crate) fn parse(text: &str) -> Result<toml::Table, BaselineError> {
-    toml::from_str(text).map_err(|e| BaselineError::ParamsFile(e.to_string()))
+    toml::from_str(text).map_err(BaselineError::from)
 }
 
 /// Every parameter as a float entry, vector order.

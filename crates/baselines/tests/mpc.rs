@@ -173,7 +173,7 @@ fn bad_settings_name_the_parameter_and_its_range() {
     // The parameter file route reports the same errors.
     let e = QpsoMpcParams::from_toml_str("w_v = -0.1").unwrap_err();
     assert!(
-        matches!(&e, BaselineError::Setting { field, .. } if field == "w_v"),
+        matches!(&e, BaselineError::Invalid(v) if v.field == "w_v"),
         "{e}"
     );
 }

@@ -233,9 +233,9 @@ impl DisturbanceSpec {
         let u = &self.uncertainty;
         let plant = if u.enabled && (u.hydro_percent > 0.0 || u.rigid_percent > 0.0) {
             let p = u.perturb(nominal, &mut component_rng(self.seed, STREAM_PARAMETERS));
-            Remus::new(p.clone()).map_err(|source| DisturbanceError::Plant {
+            Remus::new(p.clone()).map_err(|cause| DisturbanceError::Plant {
                 seed: self.seed,
-                source,
+                cause,
             })?;
             p
         } else {
@@ -353,6 +353,7 @@ macro_rules! apply {
 /// (so `preset = "none"` plus `[disturbances.current]` gives a current alone).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct DisturbanceConfig {
     /// The base preset.
     #[serde(default)]

@@ -7,7 +7,7 @@ use thiserror::Error;
 ///
 /// Field names are the TOML paths of the scenario file (`disturbances.waves.hs`, …), so a
 /// message points at the line to fix.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, Error)]
 #[non_exhaustive]
 pub enum DisturbanceError {
     /// A value is outside its accepted range.
@@ -34,17 +34,19 @@ pub enum DisturbanceError {
         /// Its value.
         other: f64,
     },
-    /// The nominal vehicle handed to [`crate::DisturbanceSpec::realise`] is invalid.
+    /// The nominal vehicle handed to [`crate::DisturbanceSpec::realise`] is invalid; the
+    /// model's error is shown in the message.
     #[error("nominal vehicle: {0}")]
     Nominal(DynamicsError),
     /// The perturbed plant drawn by the parametric uncertainty is not a valid model
-    /// (for example its mass matrix is not positive definite).
-    #[error("perturbed plant (disturbances.uncertainty, seed {seed}): {source}")]
+    /// (for example its mass matrix is not positive definite); the model's error is shown in
+    /// the message.
+    #[error("perturbed plant (disturbances.uncertainty, seed {seed}): {cause}")]
     Plant {
         /// The run seed.
         seed: u64,
         /// Why the model rejected it.
-        source: DynamicsError,
+        cause: DynamicsError,
     },
 }
 
@@ -66,6 +68,12 @@ impl DisturbanceError {
         }
     }
 }
+
+/// The crate's error under the name every auvlab crate gives it.
+pub type Error = DisturbanceError;
+
+/// `Result` with this crate's [`Error`] as the default error type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// Checks helpers shared by the spec validators.
 pub(crate) mod check {

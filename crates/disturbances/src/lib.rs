@@ -50,10 +50,7 @@ pub use config::{
     modified_pm_peak_period,
 };
 pub use current::{Current, CurrentSpec};
-pub use error::DisturbanceError;
+pub use error::{DisturbanceError, Error, Result};
 pub use set::{DisturbanceSet, Realisation, Sum, environment_columns, equivalent_current_force};
 pub use uncertainty::{LumpedUncertainty, UncertaintySpec};
 pub use waves::{Spectrum, WavePhase, WaveSpec, Waves, spectral_density};
-
-/// The crate's error type under its conventional name.
-pub type Error = DisturbanceError;

@@ -22,13 +22,11 @@ fn main() {
     let base = AnsSettings::new(s.step, DEFAULT_TAU_MAX);
     let variants: Vec<(&str, AnsSettings)> = vec![
         ("ANS (body-state RBF + super-twisting)", base.clone()),
-        (
-            "RBF off (super-twisting only)",
-            AnsSettings {
-                rbf: false,
-                ..base.clone()
-            },
-        ),
+        ("RBF off (super-twisting only)", {
+            let mut s = base.clone();
+            s.rbf = false;
+            s
+        }),
         (
             "RBF on (s_j, rate_j) inputs",
             base.clone().with_rbf_inputs(RbfInputs::SlidingRate),
@@ -37,20 +35,16 @@ fn main() {
             "RBF on (e_j, edot_j) inputs",
             base.clone().with_rbf_inputs(RbfInputs::Errors),
         ),
-        (
-            "boundary-layer SMC instead of super-twisting",
-            AnsSettings {
-                robust: RobustTerm::BoundaryLayer { thickness: 0.1 },
-                ..base.clone()
-            },
-        ),
-        (
-            "nominal-model feedforward (not the paper)",
-            AnsSettings {
-                nominal_feedforward: true,
-                ..base.clone()
-            },
-        ),
+        ("boundary-layer SMC instead of super-twisting", {
+            let mut s = base.clone();
+            s.robust = RobustTerm::BoundaryLayer { thickness: 0.1 };
+            s
+        }),
+        ("nominal-model feedforward (not the paper)", {
+            let mut s = base.clone();
+            s.nominal_feedforward = true;
+            s
+        }),
     ];
     println!(
         "paper case, `paper` disturbances, seeds 1..={seeds}, default parameters, tau_max {:?}",

@@ -86,7 +86,7 @@ impl Case {
                     .and_then(|s| {
                         s.realise(nominal.params(), settings.duration + DISTURBANCE_MARGIN_S)
                     })
-                    .map_err(|e| ExperimentError::Disturbances(e.to_string()))?;
+                    .map_err(ExperimentError::Disturbances)?;
                 (Remus::new(run.plant)?, Some(run.disturbance))
             }
         };

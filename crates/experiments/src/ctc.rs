@@ -188,10 +188,10 @@ pub(crate) fn validate_tau_max(tau_max: &Tau) -> Result<(), ExperimentError> {
     Ok(())
 }
 
-/// Direction-preserving saturation (controllers spec §1.7 step 8): ρ = max_i |τ_i|/τ_max,i;
+/// [`auv_core::saturate_direction`] with the saturation as a flag: ρ = maxᵢ |τᵢ|/τ_max,i;
 /// if ρ > 1 returns (τ/ρ, true), else (τ, false).
 #[inline]
-pub fn saturate_direction(tau: &Tau, tau_max: &Tau) -> (Tau, bool) {
+pub fn saturate_flagged(tau: &Tau, tau_max: &Tau) -> (Tau, bool) {
     let (scaled, rho) = auv_core::saturate_direction(tau, tau_max);
     (scaled, rho > 1.0)
 }
@@ -212,7 +212,7 @@ impl Controller for ComputedTorque {
         reference: &dyn Reference,
     ) -> ControlOutput {
         let raw = self.raw_command(t, measured, reference);
-        let (tau, saturated) = saturate_direction(&raw, &self.tau_max);
+        let (tau, saturated) = saturate_flagged(&raw, &self.tau_max);
         ControlOutput {
             input: ControlInput::Generalized(tau),
             saturated,
@@ -270,13 +270,13 @@ mod tests {
     #[test]
     fn saturation_keeps_direction() {
         let lim = Tau::new(300.0, 600.0, 600.0, 20.0, 100.0, 200.0);
-        let (t, s) = saturate_direction(&Tau::new(600.0, 0.0, 0.0, 0.0, 0.0, 0.0), &lim);
+        let (t, s) = saturate_flagged(&Tau::new(600.0, 0.0, 0.0, 0.0, 0.0, 0.0), &lim);
         assert!(s);
         assert_eq!(t, Tau::new(300.0, 0.0, 0.0, 0.0, 0.0, 0.0));
         let raw = Tau::new(100.0, -900.0, 0.0, 5.0, 0.0, 0.0);
-        let (t, s) = saturate_direction(&raw, &lim);
+        let (t, s) = saturate_flagged(&raw, &lim);
         assert!(s && (t[1] + 600.0).abs() < 1e-12 && (t[0] * 9.0 - 600.0).abs() < 1e-9);
-        let (t, s) = saturate_direction(&Tau::repeat(1.0), &lim);
+        let (t, s) = saturate_flagged(&Tau::repeat(1.0), &lim);
         assert!(!s && t == Tau::repeat(1.0));
         let mut c = ComputedTorque::new(Remus::prestero(), 5.0, 0.01, lim).unwrap();
         let out = c.control(

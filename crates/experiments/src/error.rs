@@ -1,22 +1,19 @@
 //! The one error type of the experiments crate.
 
+use std::borrow::Cow;
+use std::sync::Arc;
+
+use auv_core::InvalidValue;
 use thiserror::Error;
 
 /// What can go wrong when setting up or running an experiment. Every variant names the
 /// offending field or name and what is allowed.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, Error)]
 #[non_exhaustive]
 pub enum ExperimentError {
     /// A numeric setting breaks its rule.
-    #[error("invalid {field} = {value}: {rule}")]
-    Invalid {
-        /// The setting's name.
-        field: String,
-        /// The offending value.
-        value: f64,
-        /// The rule it breaks (the allowed range).
-        rule: String,
-    },
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
     /// A name (trajectory, controller, …) that is not one of the allowed ones.
     #[error("unknown {what} {name:?} (allowed: {allowed})")]
     UnknownName {
@@ -38,12 +35,16 @@ pub enum ExperimentError {
     /// The vehicle model refused a setting.
     #[error(transparent)]
     Dynamics(#[from] auv_dynamics::DynamicsError),
-    /// The disturbance preset could not be realised.
+    /// The disturbance preset could not be realised; its error (which names the scenario
+    /// field) is shown in the message.
     #[error("disturbances: {0}")]
-    Disturbances(String),
-    /// The optimiser refused its settings or failed.
+    Disturbances(disturbances::DisturbanceError),
+    /// The optimiser refused its settings or failed; its error is shown in the message.
     #[error("optimiser: {0}")]
-    Optimiser(String),
+    Optimiser(metaheuristics::Error),
+    /// An optimiser checkpoint that does not parse; the JSON error is shown in the message.
+    #[error("optimiser: the checkpoint cannot be read: {0}")]
+    Checkpoint(Arc<serde_json::Error>),
     /// A study's settings or folders do not fit (another configuration in the output
     /// folder, shards that do not cover the study, a repeated name…).
     #[error("{field}: {message}")]
@@ -67,12 +68,30 @@ pub enum ExperimentError {
 }
 
 impl ExperimentError {
-    /// An [`ExperimentError::Invalid`] for `field`.
-    pub fn invalid(field: impl Into<String>, value: f64, rule: impl Into<String>) -> Self {
-        Self::Invalid {
-            field: field.into(),
-            value,
-            rule: rule.into(),
-        }
+    /// An [`ExperimentError::Invalid`]: `field = value` breaks `rule`.
+    pub fn invalid(
+        field: impl Into<Cow<'static, str>>,
+        value: f64,
+        rule: impl Into<Cow<'static, str>>,
+    ) -> Self {
+        Self::Invalid(InvalidValue::new(field, value, rule))
     }
 }
+
+impl From<disturbances::DisturbanceError> for ExperimentError {
+    fn from(e: disturbances::DisturbanceError) -> Self {
+        Self::Disturbances(e)
+    }
+}
+
+impl From<metaheuristics::Error> for ExperimentError {
+    fn from(e: metaheuristics::Error) -> Self {
+        Self::Optimiser(e)
+    }
+}
+
+/// The crate's error under the name every auvlab crate gives it.
+pub type Error = ExperimentError;
+
+/// `Result` with this crate's [`Error`] as the default error type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

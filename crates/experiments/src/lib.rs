@@ -44,8 +44,8 @@ pub use closed_loop::{
     TraceRecorder, TraceRow, run_closed_loop, run_closed_loop_bounded,
 };
 pub use controllers::TunableSpace;
-pub use ctc::{ComputedTorque, saturate_direction};
-pub use error::ExperimentError;
+pub use ctc::{ComputedTorque, saturate_flagged};
+pub use error::{Error, ExperimentError, Result};
 pub use metrics::{Metrics, MetricsAccumulator};
 pub use protocol::{MpMode, Protocol, StartMode};
 pub use reference::{PaperCase1, Prefilter, Spiral, StraightLine, Trajectory};
@@ -54,9 +54,6 @@ pub use spec::CaseSpec;
 pub use tuning::{
     Progress, SimulationCounts, TuneReport, TuneSettings, TuningProblem, tune, tune_with,
 };
-
-/// The crate's error type under its conventional name.
-pub type Error = ExperimentError;
 
 /// Default per-axis limits of the generalised force τ = [X, Y, Z, K, M, N] (N, N·m):
 /// [300, 8000, 1000, 10, 200, 200].

@@ -76,8 +76,7 @@ impl<'a> TuningProblem<'a> {
             ));
         }
         let (lower, upper): (Vec<f64>, Vec<f64>) = space.encoded_bounds().into_iter().unzip();
-        let bounds =
-            Bounds::new(lower, upper).map_err(|e| ExperimentError::Optimiser(e.to_string()))?;
+        let bounds = Bounds::new(lower, upper).map_err(ExperimentError::Optimiser)?;
         Ok(Self {
             cases,
             space,
@@ -291,7 +290,7 @@ pub fn tune_with(
     let config = settings
         .algorithm
         .configure(settings.algorithm_params.as_ref())
-        .map_err(|e| ExperimentError::Optimiser(e.to_string()))?;
+        .map_err(ExperimentError::Optimiser)?;
     let run = Runner {
         problem: &problem,
         settings,
@@ -350,7 +349,7 @@ impl Runner<'_, '_, '_> {
         S: Solver + Clone,
         S::State: Serialize + DeserializeOwned,
     {
-        let opt = |e: metaheuristics::Error| ExperimentError::Optimiser(e.to_string());
+        let opt = ExperimentError::Optimiser;
         let Runner {
             problem,
             settings,
@@ -389,9 +388,8 @@ impl Runner<'_, '_, '_> {
             );
         }
         if let Some(v) = resume {
-            let c: Checkpoint<S::State> = serde_json::from_value(v).map_err(|e| {
-                ExperimentError::Optimiser(format!("the checkpoint cannot be read: {e}"))
-            })?;
+            let c: Checkpoint<S::State> = serde_json::from_value(v)
+                .map_err(|e| ExperimentError::Checkpoint(std::sync::Arc::new(e)))?;
             ex = ex.resume_from(c);
         }
         let r = ex.run().map_err(opt)?;

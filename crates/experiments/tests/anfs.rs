@@ -135,11 +135,10 @@ fn the_spec_table_is_a_weaker_anfsga() {
     // What the departures from spec §3.3 buy (docs/baselines-anfs.md): the spec's table,
     // error inputs and |θ| ≤ 30 leave decimetres of error on this vehicle.
     let model = Remus::prestero();
-    let settings = AnfsgaSettings {
-        theta_max: 30.0,
-        sigma: 1e-3,
-        ..AnfsgaSettings::new(STEP, DEFAULT_TAU_MAX).with_inputs(ApproximatorInputs::Errors)
-    };
+    let mut settings =
+        AnfsgaSettings::new(STEP, DEFAULT_TAU_MAX).with_inputs(ApproximatorInputs::Errors);
+    settings.theta_max = 30.0;
+    settings.sigma = 1e-3;
     let mut spec = AnfsgaController::new(AnfsgaParams::spec_table(), settings, &model).unwrap();
     let r_spec = undisturbed(&mut spec, &mut TraceRecorder::default());
     let r_ours = undisturbed(&mut anfsga(&model), &mut TraceRecorder::default());
@@ -222,21 +221,17 @@ fn disturbed_runs_stay_bounded() {
 fn report() {
     let model = Remus::prestero();
     let base = AnfsgaSettings::new(STEP, DEFAULT_TAU_MAX);
-    let spec_ga = AnfsgaSettings {
-        theta_max: 30.0,
-        sigma: 1e-3,
-        ..base.clone().with_inputs(ApproximatorInputs::Errors)
-    };
+    let mut spec_ga = base.clone().with_inputs(ApproximatorInputs::Errors);
+    spec_ga.theta_max = 30.0;
+    spec_ga.sigma = 1e-3;
     let mk_ga = |p: AnfsgaParams, s: &AnfsgaSettings| -> Box<dyn Controller> {
         Box::new(AnfsgaController::new(p, s.clone(), &model).unwrap())
     };
     let mk_mc = |p: AnfsmcParams, s: AnfsmcSettings| -> Box<dyn Controller> {
         Box::new(AnfsmcController::new(p, s, &model).unwrap())
     };
-    let spec_mc = AnfsmcSettings {
-        w_max: 50.0,
-        ..AnfsmcSettings::new(STEP, DEFAULT_TAU_MAX)
-    };
+    let mut spec_mc = AnfsmcSettings::new(STEP, DEFAULT_TAU_MAX);
+    spec_mc.w_max = 50.0;
     let mut variants: Vec<(String, Box<dyn Controller>)> = vec![
         (
             "anfsga (defaults)".into(),

@@ -8,7 +8,7 @@ use std::fmt;
 /// for value errors, the allowed range, so a configuration mistake can be fixed from the
 /// message alone. Nothing in this crate panics on bad input: it returns one of these.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum Error {
+pub enum RbfError {
     /// A slice or list has the wrong length.
     #[error("`{field}` has length {actual}, expected {expected}")]
     Length {
@@ -58,9 +58,9 @@ impl fmt::Display for FieldName<'_> {
     }
 }
 
-impl Error {
+impl RbfError {
     pub(crate) fn range(field: &'static str, value: f64, allowed: &'static str) -> Self {
-        Error::OutOfRange {
+        RbfError::OutOfRange {
             field,
             index: None,
             value,
@@ -74,7 +74,7 @@ impl Error {
         value: f64,
         allowed: &'static str,
     ) -> Self {
-        Error::OutOfRange {
+        RbfError::OutOfRange {
             field,
             index: Some(index),
             value,
@@ -85,21 +85,27 @@ impl Error {
     /// The name of the offending field as written in the message (`axes[1].width`, `gamma`).
     pub fn field(&self) -> String {
         match self {
-            Error::Length { field, .. } | Error::Empty { field } => (*field).to_string(),
-            Error::OutOfRange { field, index, .. } => FieldName(field, index)
+            RbfError::Length { field, .. } | RbfError::Empty { field } => (*field).to_string(),
+            RbfError::OutOfRange { field, index, .. } => FieldName(field, index)
                 .to_string()
                 .trim_matches('`')
                 .to_string(),
-            Error::NoActivations => "activations".to_string(),
+            RbfError::NoActivations => "activations".to_string(),
         }
     }
 }
+
+/// The crate's error under the name every auvlab crate gives it.
+pub type Error = RbfError;
+
+/// `Result` with this crate's [`Error`] as the default error type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// Checks that `x` has `expected` entries, all finite.
 #[inline]
 pub(crate) fn check_input(x: &[f64], expected: usize) -> Result<(), Error> {
     if x.len() != expected {
-        return Err(Error::Length {
+        return Err(RbfError::Length {
             field: "x",
             expected,
             actual: x.len(),
@@ -111,7 +117,7 @@ pub(crate) fn check_input(x: &[f64], expected: usize) -> Result<(), Error> {
     if probe != 0.0
         && let Some((i, &v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite())
     {
-        return Err(Error::range_at("x", i, v, "finite values"));
+        return Err(RbfError::range_at("x", i, v, "finite values"));
     }
     Ok(())
 }
@@ -122,7 +128,7 @@ pub(crate) fn check_len(field: &'static str, len: usize, expected: usize) -> Res
     if len == expected {
         Ok(())
     } else {
-        Err(Error::Length {
+        Err(RbfError::Length {
             field,
             expected,
             actual: len,

@@ -38,7 +38,7 @@ mod grid;
 mod network;
 
 pub use basis::{Basis, ScatteredGaussians};
-pub use error::Error;
+pub use error::{Error, RbfError, Result};
 pub use fixed::Grid2Network;
 pub use grid::{GaussianGrid, GridAxis, MAX_GRID_NODES};
 pub use network::{AdaptationLaw, RbfNetwork};

@@ -61,6 +61,7 @@ impl RbfInputs {
 
 /// Everything about the controller that an optimiser does not tune.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct AnsSettings {
     /// Control period (s); β and Ŵ are integrated by explicit Euler at this period.
     pub period: f64,
@@ -142,10 +143,8 @@ impl AnsSettings {
     }
 
     fn validate(&self) -> Result<(), AnsError> {
-        let bad = |field: &str, value: f64, rule: &str| AnsError::Setting {
-            field: field.into(),
-            value,
-            rule: rule.into(),
+        let bad = |field: &str, value: f64, rule: &'static str| {
+            AnsError::invalid(field.to_owned(), value, rule)
         };
         if !(self.period.is_finite() && self.period > 0.0) {
             return Err(bad("period", self.period, "must be finite and > 0"));

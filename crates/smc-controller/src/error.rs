@@ -1,5 +1,8 @@
 //! The one error type of this crate.
 
+use std::borrow::Cow;
+
+use auv_core::{InvalidValue, OutOfBounds, WrongLength};
 use thiserror::Error;
 
 /// What can go wrong when configuring the ANS controller.
@@ -7,41 +10,52 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum AnsError {
     /// A tunable parameter outside its bounds (or non-finite).
-    #[error("parameter {name} = {value} is outside its bounds [{lower}, {upper}]")]
-    OutOfBounds {
-        /// The parameter's name (`c_x`, …).
-        name: String,
-        /// The value.
-        value: f64,
-        /// Lower bound.
-        lower: f64,
-        /// Upper bound.
-        upper: f64,
-    },
+    #[error(transparent)]
+    OutOfBounds(#[from] OutOfBounds),
     /// A setting outside its allowed range.
-    #[error("setting {field} = {value}: {rule}")]
-    Setting {
-        /// The setting's name.
-        field: String,
-        /// The value.
-        value: f64,
-        /// The rule it breaks.
-        rule: String,
-    },
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
     /// A vector of the wrong length.
-    #[error("{field} has length {got}, expected {expected}")]
-    Length {
-        /// Which vector.
-        field: &'static str,
-        /// Expected length.
-        expected: usize,
-        /// Actual length.
-        got: usize,
-    },
-    /// A parameter file that cannot be read.
+    #[error(transparent)]
+    Length(#[from] WrongLength),
+    /// A parameter file that does not parse as TOML; the parser's error is shown in the
+    /// message.
+    #[error("parameter file: {0}")]
+    ParamsToml(toml::de::Error),
+    /// A parameter file whose keys or values are wrong (an unknown parameter, a value that
+    /// is not a number); the message names the key.
     #[error("parameter file: {0}")]
     ParamsFile(String),
     /// The RBF network rejected its configuration.
     #[error("RBF network: {0}")]
-    Rbf(#[from] rbf_network::Error),
+    Rbf(rbf_network::Error),
 }
+
+impl AnsError {
+    /// An [`AnsError::Invalid`]: `field = value` breaks `rule`.
+    pub fn invalid(
+        field: impl Into<Cow<'static, str>>,
+        value: f64,
+        rule: impl Into<Cow<'static, str>>,
+    ) -> Self {
+        Self::Invalid(InvalidValue::new(field, value, rule))
+    }
+}
+
+impl From<toml::de::Error> for AnsError {
+    fn from(e: toml::de::Error) -> Self {
+        Self::ParamsToml(e)
+    }
+}
+
+impl From<rbf_network::Error> for AnsError {
+    fn from(e: rbf_network::Error) -> Self {
+        Self::Rbf(e)
+    }
+}
+
+/// The crate's error under the name every auvlab crate gives it.
+pub type Error = AnsError;
+
+/// `Result` with this crate's [`Error`] as the default error type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -7,7 +7,7 @@
 //! unspecified). The vector is DOF-major: [c_x, a_x, h_x, k_x, b_x, gamma_x, c_y, …].
 
 use crate::AnsError;
-use auv_core::DOF_NAMES;
+use auv_core::{DOF_NAMES, OutOfBounds, WrongLength};
 
 /// Parameters per DOF.
 pub const PER_DOF: usize = 6;
@@ -106,7 +106,7 @@ impl Default for AnsParams {
             // The embedded file is checked by this crate's tests; it cannot fail at run time.
             let hand = AnsParams::hand_set();
             toml::from_str::<toml::Table>(TUNED_TOML)
-                .map_err(|e| AnsError::ParamsFile(e.to_string()))
+                .map_err(AnsError::from)
                 .and_then(|t| AnsParams::from_table_over(&t, &hand))
                 .unwrap_or(hand)
         });
@@ -163,23 +163,14 @@ impl AnsParams {
     /// From values in vector order, checked against the bounds.
     pub fn from_vector(v: &[f64]) -> Result<Self, AnsError> {
         if v.len() != N_PARAMS {
-            return Err(AnsError::Length {
-                field: "params",
-                expected: N_PARAMS,
-                got: v.len(),
-            });
+            return Err(WrongLength::new("params", N_PARAMS, v.len()).into());
         }
         let names = Self::names();
         let bounds = Self::bounds();
         for i in 0..N_PARAMS {
             let (x, b) = (v[i], bounds[i]);
             if !(x.is_finite() && x >= b.lower && x <= b.upper) {
-                return Err(AnsError::OutOfBounds {
-                    name: names[i].clone(),
-                    value: x,
-                    lower: b.lower,
-                    upper: b.upper,
-                });
+                return Err(OutOfBounds::new(names[i].clone(), x, b.lower, b.upper).into());
             }
         }
         Ok(Self {
@@ -210,11 +201,7 @@ impl AnsParams {
     /// Decodes an optimiser's vector (clamping round-off at the bounds), then checks it.
     pub fn decode(x: &[f64]) -> Result<Self, AnsError> {
         if x.len() != N_PARAMS {
-            return Err(AnsError::Length {
-                field: "params",
-                expected: N_PARAMS,
-                got: x.len(),
-            });
+            return Err(WrongLength::new("params", N_PARAMS, x.len()).into());
         }
         let b = Self::bounds();
         let v: Vec<f64> = (0..N_PARAMS)
@@ -238,8 +225,7 @@ impl AnsParams {
     /// (`cost`, `controller`, `command`, and the tables `settings`, `tuning`, `history`) are
     /// ignored; any other key is an error naming it.
     pub fn from_toml_str(text: &str) -> Result<Self, AnsError> {
-        let table: toml::Table =
-            toml::from_str(text).map_err(|e| AnsError::ParamsFile(e.to_string()))?;
+        let table: toml::Table = toml::from_str(text)?;
         Self::from_table(&table)
     }
 

@@ -76,19 +76,19 @@ impl MpcLoop {
         params.validate()?;
         check_tau_max(&tau_max)?;
         if !(step.is_finite() && step > 0.0) {
-            return Err(BaselineError::Setting {
-                field: "step".into(),
-                value: step,
-                rule: "must be finite and > 0 (s)".into(),
-            });
+            return Err(BaselineError::invalid(
+                "step",
+                step,
+                "must be finite and > 0 (s)",
+            ));
         }
         let ratio = params.sample_time / step;
         if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
-            return Err(BaselineError::Setting {
-                field: "sample_time".into(),
-                value: params.sample_time,
-                rule: format!("must be a positive integer multiple of the step ({step} s)"),
-            });
+            return Err(BaselineError::invalid(
+                "sample_time",
+                params.sample_time,
+                format!("must be a positive integer multiple of the step ({step} s)"),
+            ));
         }
         let d_max = nominal.mass_matrix_inv().abs() * tau_max;
         Ok(Self {

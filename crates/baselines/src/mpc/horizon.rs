@@ -79,7 +79,7 @@ impl<'a> HorizonProblem<'a> {
         let (np, nc) = (params.horizon, params.control_horizon);
         let lower: Vec<f64> = (0..6 * nc).map(|i| -tau_max[i % 6]).collect();
         let upper: Vec<f64> = (0..6 * nc).map(|i| tau_max[i % 6]).collect();
-        let bounds = Bounds::new(lower, upper).map_err(|e| BaselineError::Solver(e.to_string()))?;
+        let bounds = Bounds::new(lower, upper)?;
         let ts = params.sample_time;
         let refs = (0..=np).map(|k| reference.at(t + k as f64 * ts)).collect();
         let sv = params.w_v.sqrt();
@@ -312,11 +312,11 @@ impl Problem for HorizonProblem<'_> {
 pub(crate) fn check_tau_max(tau_max: &Tau) -> Result<(), BaselineError> {
     for (i, &t) in tau_max.iter().enumerate() {
         if !(t.is_finite() && t > 0.0) {
-            return Err(BaselineError::Setting {
-                field: format!("tau_max[{i}]"),
-                value: t,
-                rule: "must be finite and > 0 (the MPC's input box)".into(),
-            });
+            return Err(BaselineError::invalid(
+                format!("tau_max[{i}]"),
+                t,
+                "must be finite and > 0 (the MPC's input box)",
+            ));
         }
     }
     Ok(())

@@ -117,9 +117,9 @@ pub fn solve_linearised(
         // 1. Linearise along the current plan.
         let z_bar = to_z(&zeta);
         if !problem.residuals(&z_bar, &mut r0) {
-            return Err(BaselineError::Solver(
-                "linearisation point has a non-finite prediction".into(),
-            ));
+            return Err(BaselineError::Linearisation {
+                what: "linearisation point has a non-finite prediction",
+            });
         }
         rollouts += 1;
         let mut g = DMatrix::<f64>::zeros(m, n);
@@ -131,9 +131,9 @@ pub fn solve_linearised(
             let ok = problem.residuals(&zp, &mut rp) & problem.residuals(&zm, &mut rm);
             rollouts += 2;
             if !ok {
-                return Err(BaselineError::Solver(
-                    "finite-difference linearisation is not finite".into(),
-                ));
+                return Err(BaselineError::Linearisation {
+                    what: "finite-difference linearisation is not finite",
+                });
             }
             for i in 0..m {
                 g[(i, j)] = (rp[i] - rm[i]) / (2.0 * FD_STEP);
@@ -208,12 +208,8 @@ fn solve_box_qp(p: &DMatrix<f64>, q: &DVector<f64>) -> Result<Vec<f64>, Baseline
     let am = CscMatrix::new_from_triplets(2 * n, n, ai, aj, av);
     let b = vec![1.0; 2 * n];
     let cones = [NonnegativeConeT(2 * n)];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .build()
-        .map_err(|e| BaselineError::Solver(e.to_string()))?;
-    let mut solver = DefaultSolver::new(&pm, q.as_slice(), &am, &b, &cones, settings)
-        .map_err(|e| BaselineError::Solver(e.to_string()))?;
+    let settings = DefaultSettingsBuilder::default().verbose(false).build()?;
+    let mut solver = DefaultSolver::new(&pm, q.as_slice(), &am, &b, &cones, settings)?;
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(solver
@@ -222,7 +218,7 @@ fn solve_box_qp(p: &DMatrix<f64>, q: &DVector<f64>) -> Result<Vec<f64>, Baseline
             .iter()
             .map(|v| v.clamp(-1.0, 1.0))
             .collect()),
-        s => Err(BaselineError::Solver(format!("clarabel status {s:?}"))),
+        s => Err(BaselineError::ClarabelStatus(s)),
     }
 }
 

@@ -243,8 +243,7 @@ impl QpsoMpcParams {
 
     /// Reads a TOML parameter file (see [`QpsoMpcParams::from_table`]).
     pub fn from_toml_str(text: &str) -> Result<Self, BaselineError> {
-        let table: toml::Table =
-            toml::from_str(text).map_err(|e| BaselineError::ParamsFile(e.to_string()))?;
+        let table: toml::Table = toml::from_str(text)?;
         Self::from_table(&table)
     }
 
@@ -276,11 +275,11 @@ impl QpsoMpcParams {
                 (Kind::Float, _) => return Err(wrong("a number")),
                 (Kind::Int, toml::Value::Integer(n)) => {
                     if *n < 0 {
-                        return Err(BaselineError::Setting {
-                            field: name.into(),
-                            value: *n as f64,
-                            rule: "must be a non-negative integer".into(),
-                        });
+                        return Err(BaselineError::invalid(
+                            name,
+                            *n as f64,
+                            "must be a non-negative integer",
+                        ));
                     }
                     p.set_int(name, (*n as u64).min(usize::MAX as u64) as usize)
                 }
@@ -303,11 +302,7 @@ impl QpsoMpcParams {
     /// Checks every setting; the error names the setting and its allowed range.
     pub fn validate(&self) -> Result<(), BaselineError> {
         let bad = |field: &str, value: f64, rule: String| {
-            Err(BaselineError::Setting {
-                field: field.into(),
-                value,
-                rule,
-            })
+            Err(BaselineError::invalid(field.to_owned(), value, rule))
         };
         let counts = [
             ("horizon", self.horizon, 1),

@@ -90,8 +90,7 @@ pub fn solve_qpso(
         .evaluation(Evaluation::Sequential)
         .initial_positions(rows)
         .seed(derive_seed(seed, 1))
-        .run()
-        .map_err(|e| BaselineError::Solver(format!("QPSO: {e}")))?;
+        .run()?;
     Ok(Plan {
         z: r.best_position,
         cost: r.best_cost,

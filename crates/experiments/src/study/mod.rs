@@ -705,7 +705,7 @@ impl AnyStudy {
                 .iter()
                 .map(|a| {
                     metaheuristics::study::Algorithm::parse(a)
-                        .map_err(|e| ExperimentError::Optimiser(e.to_string()))
+                        .map_err(ExperimentError::Optimiser)
                 })
                 .collect()
         };

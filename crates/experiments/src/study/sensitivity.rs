@@ -843,7 +843,7 @@ impl RobustnessStudy {
                 .disturbance_config(seed)?
                 .expect("a preset")
                 .resolve()
-                .map_err(|e| ExperimentError::Disturbances(e.to_string()))?;
+                .map_err(ExperimentError::Disturbances)?;
             let on = |enabled: bool, v: f64| if enabled { v } else { 0.0 };
             nc.coordinates = vec![
                 (

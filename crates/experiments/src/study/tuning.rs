@@ -214,7 +214,7 @@ impl Grid {
             let min = c
                 .algorithm
                 .configure(None)
-                .map_err(|e| ExperimentError::Optimiser(e.to_string()))?
+                .map_err(ExperimentError::Optimiser)?
                 .min_population();
             if c.population < min {
                 return Err(ExperimentError::invalid(

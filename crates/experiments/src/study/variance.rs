@@ -114,7 +114,7 @@ impl VarianceStudy {
             let min = t
                 .algorithm
                 .configure(None)
-                .map_err(|e| ExperimentError::Optimiser(e.to_string()))?
+                .map_err(ExperimentError::Optimiser)?
                 .min_population();
             if self.population < min {
                 return Err(ExperimentError::invalid(
