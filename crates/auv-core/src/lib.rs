@@ -31,10 +31,10 @@ pub use control::{
 pub use environment::{
     Disturbance, Disturbed, Environment, NoDisturbance, VehicleDynamics, VehicleSnapshot,
 };
-pub use error::CoreError;
+pub use error::{CoreError, Error, InvalidValue, OutOfBounds, Result, WrongLength};
 pub use input::{ActuatorCommand, ControlInput, InputLimits, saturate_demand, saturate_direction};
 pub use integrate::{DormandPrince45, DormandPrinceSettings, Rk4};
-pub use limits::{LimitsError, TauLimits};
+pub use limits::TauLimits;
 pub use state::StateVector;
 pub use tunable::{Encoding, PARAMS_FILE_METADATA_KEYS, ParamBound};
 pub use types::*;

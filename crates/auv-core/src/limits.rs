@@ -14,11 +14,11 @@
 //! assert!(TauLimits::finite(*lim.as_tau()).is_err());
 //! let e = TauLimits::new(Tau::new(1.0, 1.0, -1.0, 1.0, 1.0, 1.0)).unwrap_err();
 //! assert_eq!(e.field, "tau_max[2]");
-//! # Ok::<(), auv_core::LimitsError>(())
+//! # Ok::<(), auv_core::InvalidValue>(())
 //! ```
 
+use crate::error::InvalidValue;
 use crate::types::Tau;
-use thiserror::Error;
 
 /// The names of the six entries, as errors report them.
 const FIELDS: [&str; 6] = [
@@ -35,26 +35,11 @@ const RULE_POSITIVE: &str = "must be > 0 (N or N m; infinite for no limit)";
 /// The rule of [`TauLimits::finite`].
 const RULE_FINITE: &str = "must be finite and > 0 (N or N m)";
 
-/// A limit τ_max,i that breaks the rule of [`TauLimits`]: it names the entry
-/// (`tau_max[i]`), its value and the allowed range. Crates carry it into their own error
-/// type field by field.
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
-#[error("invalid {field} = {value}: {rule}")]
-#[non_exhaustive]
-pub struct LimitsError {
-    /// The entry, `tau_max[0]` … `tau_max[5]`.
-    pub field: &'static str,
-    /// The offending value.
-    pub value: f64,
-    /// The allowed range.
-    pub rule: &'static str,
-}
-
 /// Six validated per-axis limits of the generalised force τ (N for X, Y, Z; N·m for K, M, N).
 ///
 /// Built only through [`TauLimits::new`] (each entry > 0, +∞ allowed) or
 /// [`TauLimits::finite`] (each entry finite and > 0); NaN, zero and negative entries are
-/// refused with a [`LimitsError`] naming the first offending entry.
+/// refused with an [`InvalidValue`] naming the first offending entry.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TauLimits(Tau);
 
@@ -70,12 +55,12 @@ impl TauLimits {
     ));
 
     /// Limits with every entry > 0; +∞ leaves that axis unlimited.
-    pub fn new(tau_max: Tau) -> Result<Self, LimitsError> {
+    pub fn new(tau_max: Tau) -> Result<Self, InvalidValue> {
         Self::check(tau_max, |t| t > 0.0, RULE_POSITIVE)
     }
 
     /// Limits with every entry finite and > 0 (for a box that must be bounded).
-    pub fn finite(tau_max: Tau) -> Result<Self, LimitsError> {
+    pub fn finite(tau_max: Tau) -> Result<Self, InvalidValue> {
         Self::check(tau_max, |t| t.is_finite() && t > 0.0, RULE_FINITE)
     }
 
@@ -83,15 +68,11 @@ impl TauLimits {
         tau_max: Tau,
         ok: impl Fn(f64) -> bool,
         rule: &'static str,
-    ) -> Result<Self, LimitsError> {
+    ) -> Result<Self, InvalidValue> {
         // `t > 0.0` is false for NaN, so NaN is refused by both rules.
         match tau_max.iter().position(|&t| !ok(t)) {
             None => Ok(Self(tau_max)),
-            Some(i) => Err(LimitsError {
-                field: FIELDS[i],
-                value: tau_max[i],
-                rule,
-            }),
+            Some(i) => Err(InvalidValue::new(FIELDS[i], tau_max[i], rule)),
         }
     }
 
@@ -114,8 +95,8 @@ impl From<TauLimits> for Tau {
 }
 
 impl TryFrom<Tau> for TauLimits {
-    type Error = LimitsError;
-    fn try_from(tau_max: Tau) -> Result<Self, LimitsError> {
+    type Error = InvalidValue;
+    fn try_from(tau_max: Tau) -> Result<Self, InvalidValue> {
         Self::new(tau_max)
     }
 }
@@ -164,7 +145,7 @@ mod tests {
             t[i] = f64::INFINITY;
             assert!(TauLimits::new(t).is_ok());
             let e = TauLimits::finite(t).unwrap_err();
-            assert_eq!((e.field, e.rule), (FIELDS[i], RULE_FINITE));
+            assert_eq!((&*e.field, &*e.rule), (FIELDS[i], RULE_FINITE));
         }
         // The first offending entry is the one reported.
         let e = TauLimits::new(Tau::new(1.0, -1.0, 0.0, 1.0, 1.0, 1.0)).unwrap_err();

@@ -36,7 +36,7 @@ mod params;
 pub mod sim;
 
 pub use auv_core::{ActuatorCommand, ControlInput, InputLimits};
-pub use error::DynamicsError;
+pub use error::{DynamicsError, Error, Result};
 pub use forms::{EulerForm, QuaternionForm, VehicleState};
 pub use limits::DEFAULT_TAU_MAX;
 pub use model::{BodyCurrent, Remus, body_current};

@@ -247,8 +247,7 @@ impl Remus {
                 "must be finite and > 0",
             ));
         }
-        auv_core::TauLimits::new(limits.tau_max)
-            .map_err(|e| DynamicsError::invalid(e.field, e.value, e.rule))?;
+        auv_core::TauLimits::new(limits.tau_max)?;
         self.limits = limits;
         Ok(self)
     }

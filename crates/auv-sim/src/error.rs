@@ -1,5 +1,8 @@
 //! The one error type of the simulation crate.
 
+use std::borrow::Cow;
+
+use auv_core::InvalidValue;
 use thiserror::Error;
 
 /// What can go wrong when setting up a reference or a closed-loop run. Every variant names
@@ -9,15 +12,8 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum SimError {
     /// A numeric setting breaks its rule.
-    #[error("invalid {field} = {value}: {rule}")]
-    Invalid {
-        /// The setting's name.
-        field: String,
-        /// The offending value.
-        value: f64,
-        /// The rule it breaks (the allowed range).
-        rule: String,
-    },
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
     /// A name (trajectory, Mp mode) that is not one of the allowed ones.
     #[error("unknown {what} {name:?} (allowed: {allowed})")]
     UnknownName {
@@ -32,11 +28,17 @@ pub enum SimError {
 
 impl SimError {
     /// A [`SimError::Invalid`] for `field`.
-    pub fn invalid(field: impl Into<String>, value: f64, rule: impl Into<String>) -> Self {
-        Self::Invalid {
-            field: field.into(),
-            value,
-            rule: rule.into(),
-        }
+    pub fn invalid(
+        field: impl Into<Cow<'static, str>>,
+        value: f64,
+        rule: impl Into<Cow<'static, str>>,
+    ) -> Self {
+        Self::Invalid(InvalidValue::new(field, value, rule))
     }
 }
+
+/// The crate's error type under its conventional name.
+pub type Error = SimError;
+
+/// A result with the crate's error.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -53,9 +53,6 @@ pub use closed_loop::{
     TraceRecorder, TraceRow, check_run, control_ratio, failure_cost, run_closed_loop,
     run_closed_loop_bounded,
 };
-pub use error::SimError;
+pub use error::{Error, Result, SimError};
 pub use metrics::{Metrics, MetricsAccumulator, MpMode};
 pub use reference::{PaperCase1, Prefilter, Spiral, StraightLine, Trajectory};
-
-/// The crate's error type under its conventional name.
-pub type Error = SimError;

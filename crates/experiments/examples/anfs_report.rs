@@ -72,21 +72,17 @@ fn main() {
         .unwrap_or(8);
     let model = Remus::prestero();
     let base = AnfsgaSettings::new(STEP, DEFAULT_TAU_MAX);
-    let spec_ga = AnfsgaSettings {
-        theta_max: 30.0,
-        sigma: 1e-3,
-        ..base.clone().with_inputs(ApproximatorInputs::Errors)
-    };
+    let mut spec_ga = base.clone().with_inputs(ApproximatorInputs::Errors);
+    spec_ga.theta_max = 30.0;
+    spec_ga.sigma = 1e-3;
     let mk_ga = |p: AnfsgaParams, s: &AnfsgaSettings| -> Box<dyn Controller> {
         Box::new(AnfsgaController::new(p, s.clone(), &model).expect("valid settings"))
     };
     let mk_mc = |p: AnfsmcParams, s: AnfsmcSettings| -> Box<dyn Controller> {
         Box::new(AnfsmcController::new(p, s, &model).expect("valid settings"))
     };
-    let spec_mc = AnfsmcSettings {
-        w_max: 50.0,
-        ..AnfsmcSettings::new(STEP, DEFAULT_TAU_MAX)
-    };
+    let mut spec_mc = AnfsmcSettings::new(STEP, DEFAULT_TAU_MAX);
+    spec_mc.w_max = 50.0;
     let mut variants: Vec<(String, Box<dyn Controller>)> = vec![
         (
             "anfsga (defaults)".into(),

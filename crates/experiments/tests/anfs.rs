@@ -91,11 +91,10 @@ fn the_spec_table_is_a_weaker_anfsga() {
     // What the departures from spec §3.3 buy (docs/baselines-anfs.md): the spec's table,
     // error inputs and |θ| ≤ 30 leave decimetres of error on this vehicle.
     let model = Remus::prestero();
-    let settings = AnfsgaSettings {
-        theta_max: 30.0,
-        sigma: 1e-3,
-        ..AnfsgaSettings::new(STEP, DEFAULT_TAU_MAX).with_inputs(ApproximatorInputs::Errors)
-    };
+    let mut settings =
+        AnfsgaSettings::new(STEP, DEFAULT_TAU_MAX).with_inputs(ApproximatorInputs::Errors);
+    settings.theta_max = 30.0;
+    settings.sigma = 1e-3;
     let mut spec = AnfsgaController::new(AnfsgaParams::spec_table(), settings, &model).unwrap();
     let r_spec = undisturbed(&mut spec, &mut TraceRecorder::default());
     let r_ours = undisturbed(&mut anfsga(&model), &mut TraceRecorder::default());

@@ -61,6 +61,7 @@ impl RbfInputs {
 
 /// Everything about the controller that an optimiser does not tune.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct AnsSettings {
     /// Control period (s); β and Ŵ are integrated by explicit Euler at this period.
     pub period: f64,
@@ -142,15 +143,13 @@ impl AnsSettings {
     }
 
     fn validate(&self) -> Result<(), AnsError> {
-        let bad = |field: &str, value: f64, rule: &str| AnsError::Setting {
-            field: field.into(),
-            value,
-            rule: rule.into(),
+        let bad = |field: &str, value: f64, rule: &'static str| {
+            AnsError::invalid(field.to_owned(), value, rule)
         };
         if !(self.period.is_finite() && self.period > 0.0) {
             return Err(bad("period", self.period, "must be finite and > 0"));
         }
-        auv_core::TauLimits::new(self.tau_max).map_err(|e| bad(e.field, e.value, e.rule))?;
+        auv_core::TauLimits::new(self.tau_max)?;
         for (field, v) in [("rbf_width", self.rbf_width), ("w_max", self.w_max)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(bad(field, v, "must be finite and > 0"));

@@ -79,7 +79,7 @@ impl<'a> HorizonProblem<'a> {
         let (np, nc) = (params.horizon, params.control_horizon);
         let lower: Vec<f64> = (0..6 * nc).map(|i| -tau_max[i % 6]).collect();
         let upper: Vec<f64> = (0..6 * nc).map(|i| tau_max[i % 6]).collect();
-        let bounds = Bounds::new(lower, upper).map_err(|e| BaselineError::Solver(e.to_string()))?;
+        let bounds = Bounds::new(lower, upper)?;
         let ts = params.sample_time;
         let refs = (0..=np).map(|k| reference.at(t + k as f64 * ts)).collect();
         let sv = params.w_v.sqrt();
@@ -310,10 +310,12 @@ impl Problem for HorizonProblem<'_> {
 
 /// Checks the force limits: each finite and > 0 (the QPSO box needs finite bounds).
 pub(crate) fn check_tau_max(tau_max: &Tau) -> Result<(), BaselineError> {
-    auv_core::TauLimits::finite(*tau_max).map_err(|e| BaselineError::Setting {
-        field: e.field.into(),
-        value: e.value,
-        rule: format!("{} (the MPC's input box)", e.rule),
+    auv_core::TauLimits::finite(*tau_max).map_err(|e| {
+        BaselineError::invalid(
+            e.field,
+            e.value,
+            format!("{} (the MPC's input box)", e.rule),
+        )
     })?;
     Ok(())
 }
