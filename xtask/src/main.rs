@@ -8,6 +8,7 @@
 //! cargo xtask browser-check REPORT   # headless Chromium: no console error, the 3-D view plays
 //! cargo xtask slurm-test      # a real one-node Slurm cluster runs a 4-shard study + merge
 //! cargo xtask fuzz [SECONDS]  # the file parsers' fuzz targets (fuzz/), SECONDS each
+//! cargo xtask tidy            # the repository's written invariants, checked (xtask/src/tidy.rs)
 //! ```
 //!
 //! `reproduce` links no simulation crate: it builds the release `auvlab` binary and calls
@@ -20,6 +21,7 @@ use std::process::Command;
 
 mod fuzz;
 mod slurm;
+mod tidy;
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -32,6 +34,7 @@ fn main() -> Result<()> {
         Some("browser-check") => browser_check(&root, &args[1..]),
         Some("slurm-test") => slurm::slurm_test(&root, args.iter().any(|a| a == "--dev")),
         Some("fuzz") => fuzz::fuzz(&root, &args[1..]),
+        Some("tidy") => tidy::tidy(&root),
         Some("help") | Some("--help") | Some("-h") | None => {
             println!("{}", HELP);
             Ok(())
@@ -43,7 +46,7 @@ fn main() -> Result<()> {
 const HELP: &str = "cargo xtask <task>
 
 tasks:
-  ci             cargo fmt --check, clippy --workspace --all-targets -D warnings, cargo test --workspace --locked,
+  ci             cargo fmt --check, clippy --workspace --all-targets -D warnings, tidy, cargo test --workspace --locked,
                  slurm-test --dev, reproduce --quick into out/ci-reproduce and its browser check
                  (what .ci/run does)
   bench [NAME]   run the criterion benches (all, or the bench target NAME) and print the medians
@@ -64,7 +67,10 @@ tasks:
   fuzz [SECONDS] [--replay]
                  run every fuzz target of fuzz/ (scenario, vehicle, params) for SECONDS (default 60) each with
                  cargo-fuzz (installed if missing; needs a nightly toolchain); without nightly or with --replay,
-                 replay the seed corpora through the same checks on stable";
+                 replay the seed corpora through the same checks on stable
+  tidy           check the written invariants: doc paths and anchors resolve, nothing points outside the
+                 repository, the crate graph matches docs/ARCHITECTURE.md, no unused dependency, library crates
+                 inherit the workspace lints, docs/equations.md resolves, one `paper eq. (N)` tag form";
 
 fn project_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -100,6 +106,7 @@ fn ci(root: &Path) -> Result<()> {
             "warnings",
         ],
     )?;
+    tidy::tidy(root)?;
     cargo(root, &["test", "--workspace", "--locked"])?;
     slurm::slurm_test(root, true)?;
     let out = root.join("out/ci-reproduce");
