@@ -1,6 +1,6 @@
 //! Cost of one RBF-network step (evaluate + adapt) as the adaptive SMC controller runs it,
 //! per DOF and per control step: the factorised grid (2 `exp` per input) for a 2-D 5×5 grid
-//! (the controllers-spec §1.3 default), a 3-D 5×5×5 grid and a 4-D 5×5×5×3 grid, against a
+//! (the controller's default), a 3-D 5×5×5 grid and a 4-D 5×5×5×3 grid, against a
 //! naive one-`exp`-per-node evaluation of the same 2-D and 3-D grids, in one group so the
 //! ratios come from one run.
 

@@ -70,7 +70,7 @@ tasks:
                  replay the seed corpora through the same checks on stable
   tidy           check the written invariants: doc paths and anchors resolve, nothing points outside the
                  repository, the crate graph matches docs/ARCHITECTURE.md, no unused dependency, library crates
-                 inherit the workspace lints, docs/equations.md resolves, one `paper eq. (N)` tag form";
+                 inherit the workspace lints, docs/equations.md resolves, one tag form for the paper's equations";
 
 fn project_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -386,17 +386,74 @@ const OUTSIDE: &[(&str, &str)] = &[
 
 fn check_outside_refs(rel: &str, text: &str) -> Vec<Finding> {
     let mut out = Vec::new();
+    let mut fenced = false;
     for (n, line) in text.lines().enumerate() {
         let lower = line.to_lowercase();
-        if let Some((pat, why)) = OUTSIDE.iter().find(|(pat, _)| lower.contains(pat)) {
+        let fence = prose(rel, line).contains("```");
+        if fence {
+            fenced = !fenced;
+        }
+        let found = OUTSIDE
+            .iter()
+            .find(|(pat, _)| lower.contains(pat))
+            .map(|(pat, why)| format!("`{pat}`: {why}"))
+            .or_else(|| {
+                (!fenced && !fence && names_a_spec(&prose(rel, line))).then(|| {
+                    "\"the spec\": a document users do not have: cite docs/ or the paper".to_string()
+                })
+            });
+        if let Some(message) = found {
             out.push(Finding {
                 check: "outside-ref",
                 place: format!("{rel}:{}", n + 1),
-                message: format!("`{pat}`: {why}"),
+                message,
             });
         }
     }
     out
+}
+
+/// The prose of a line: a Rust or shell comment's text, a Markdown line without its code
+/// spans (code may name `spec` variables; prose may not name a spec document). Lines inside
+/// code fences are skipped by the caller.
+fn prose(rel: &str, line: &str) -> String {
+    let text = if rel.ends_with(".md") {
+        line
+    } else {
+        let marker = if rel.ends_with(".rs") || rel.ends_with(".js") {
+            "//"
+        } else {
+            "#"
+        };
+        line.find(marker).map_or("", |i| &line[i..])
+    };
+    if text.contains("```") {
+        return "```".into();
+    }
+    text.split('`')
+        .enumerate()
+        .filter(|(i, _)| i % 2 == 0)
+        .map(|(_, s)| s)
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Whether prose names "spec" as a word ("the spec", "spec's", "Spec B9").
+fn names_a_spec(prose: &str) -> bool {
+    let lower = prose.to_lowercase();
+    let mut from = 0;
+    while let Some(at) = lower[from..].find("spec") {
+        let start = from + at;
+        from = start + 4;
+        let before = lower[..start].chars().next_back();
+        let after = lower[start + 4..].chars().next();
+        let word_start = !before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':');
+        let word_end = !after.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '(');
+        if word_start && word_end {
+            return true;
+        }
+    }
+    false
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1211,6 +1268,16 @@ mod tests {
         let lines: Vec<&str> = f.iter().map(|f| f.place.as_str()).collect();
         assert_eq!(lines, ["a.rs:2", "a.rs:3"]);
         assert!(check_outside_refs("a.rs", "docs/controllers.md#the-law").is_empty());
+        let f = check_outside_refs(
+            "a.rs",
+            "let spec = x.spec; // a WaveSpec\n/// The spec's table\n// as in spec B9\nfn spec_table()",
+        );
+        let lines: Vec<&str> = f.iter().map(|f| f.place.as_str()).collect();
+        assert_eq!(lines, ["a.rs:2", "a.rs:3"]);
+        assert!(check_outside_refs("a.md", "`spec.realise()` and `DisturbanceSpec`").is_empty());
+        assert!(check_outside_refs("a.md", "```rust\nlet spec = 1;\n```").is_empty());
+        assert!(check_outside_refs("a.rs", "//! ```\n//! let spec = 1;\n//! ```").is_empty());
+        assert_eq!(check_outside_refs("a.md", "the spec's values").len(), 1);
     }
 
     #[test]

@@ -87,7 +87,7 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 /// Tracking error e = η_d − η with the three angle errors wrapped to (−π, π] (the paper's
-/// sign convention, controllers spec §0).
+/// sign convention, `docs/controllers.md#conventions`).
 #[inline]
 pub fn tracking_error(reference: &Eta, measured: &Eta) -> Eta {
     let mut e = reference - measured;

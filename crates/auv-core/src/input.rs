@@ -56,7 +56,8 @@ impl InputLimits {
     }
 }
 
-/// Direction-preserving saturation of a generalised force (controllers spec §1.7, step 8):
+/// Direction-preserving saturation of a generalised force
+/// (`docs/controllers.md#the-law-step-by-step`, step 8):
 /// ρ = maxᵢ |τᵢ| / τ_max,i; if ρ > 1 the whole vector is scaled by 1/ρ, so the coupled 6-DOF
 /// command keeps its direction (clipping each axis separately would distort it). Returns the
 /// (possibly scaled) force and ρ; ρ > 1 means the command was saturated.
@@ -72,7 +73,7 @@ pub fn saturate_direction(tau: &Tau, tau_max: &Tau) -> (Tau, f64) {
     }
 }
 
-/// A controller's last step on its demand (controllers spec §1.7, step 8):
+/// A controller's last step on its demand (`docs/controllers.md#the-law-step-by-step`, step 8):
 /// [`saturate_direction`], and a non-finite demand replaced by τ = 0 and flagged as saturated
 /// (so the controller's adaptive states freeze on it). Returns (τ, ρ, saturated).
 #[inline]

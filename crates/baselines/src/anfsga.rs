@@ -1,10 +1,11 @@
 //! ANFSGA: adaptive neuro-fuzzy sliding-mode control whose gains a genetic algorithm tunes
 //! offline, after Javadi-Moghaddam & Bagheri (2010, *Expert Systems with Applications* 37(1),
-//! 647–660; the seed paper's ref. [17]). Their text was not available: this is the
-//! standard-form reconstruction of controllers spec §3.3 (adaptive fuzzy sliding-mode
-//! control in the family of Wang 1993), **extended from their 4-DOF ROV to 6 DOF**.
+//! 647–660; the seed paper's ref. [17]). Their text was not available: this is a
+//! reconstruction in the standard form of adaptive fuzzy sliding-mode control (the family of
+//! Wang 1993; `docs/baselines.md#anfsga-baselinesanfsga`), **extended from their 4-DOF ROV to
+//! 6 DOF**.
 //!
-//! Per DOF j, at each control step (order of spec §1.7):
+//! Per DOF j, at each control step (in the order of `docs/controllers.md#the-law-step-by-step`):
 //!
 //! ```text
 //! s_j   = ė_j + λ_j e_j                                        sliding variable
@@ -18,9 +19,10 @@
 //! With M = M₀, η̈ = f + a gives ṡ_j = (f̂_j − f_j) − u_fs,j: the switching output has the
 //! sign of s, and V = ½sᵀs + Σⱼ θ̃ⱼᵀθ̃ⱼ/(2γⱼ) gives the gradient law above (σ̃ = s for earth-frame
 //! approximators, the body-frame projection Jᵀs for body-frame ones), with σ-modification and
-//! clipping for boundedness (spec §1.4, §3.3).
+//! clipping for boundedness (`docs/controllers.md#weight-adaptation`).
 //!
-//! **Model knowledge: M₀ and the kinematics only**, like the ANS controller (spec §3.1).
+//! **Model knowledge: M₀ and the kinematics only**, like the ANS controller
+//! (`docs/baselines.md#model-knowledge-and-fairness`).
 
 use crate::BaselineError;
 use crate::fuzzy::{Firing, MAX_RULES, RuleBase, gaussian_grid, switching_rule_base};
@@ -32,7 +34,7 @@ use auv_core::{
 use auv_dynamics::Remus;
 use auv_dynamics::kinematics::Attitude;
 
-/// One DOF's tunable parameters (spec §3.3 table).
+/// One DOF's tunable parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AnfsgaDof {
     /// Sliding-surface slope λ_j (1/s).
@@ -48,7 +50,7 @@ pub struct AnfsgaDof {
 impl AnfsgaDof {
     /// Parameter stems in vector order.
     pub const STEMS: [&'static str; 4] = ["lambda", "k", "phi", "gamma"];
-    /// Bounds and encodings of [λ, K, φ, γ]: spec §3.3's, except γ's upper bound, raised
+    /// Bounds and encodings of [λ, K, φ, γ]: the standard form's, except γ's upper bound, raised
     /// from 500 to 1.5e4 because the fuzzy basis is normalised (Σξ = 1, ‖ξ‖² ≈ 0.11 on the
     /// 5 × 5 grid at σ_mf = 0.35, against ‖h‖² ≈ 3.2 for the ANS controller's RBF grid): the
     /// same effective learning rate γ‖ξ‖² needs a γ about 30 times larger, so 1.5e4 gives
@@ -112,7 +114,8 @@ impl Default for AnfsgaParams {
 
 impl AnfsgaParams {
     /// Hand-set values that track the paper's case on the default vehicle (the GA's warm
-    /// start; `docs/baselines-anfs.md` says how they depart from the spec's table and why).
+    /// start; `docs/baselines.md#anfsga-baselinesanfsga` says how they depart from the
+    /// standard-form table and why).
     pub fn hand_set() -> Self {
         let trans = AnfsgaDof {
             lambda: 1.5,
@@ -131,7 +134,7 @@ impl AnfsgaParams {
         }
     }
 
-    /// The values of controllers spec §3.3's table (translation λ 1.5, K 5, φ 0.2, γ 20;
+    /// The standard-form table of the reconstruction (translation λ 1.5, K 5, φ 0.2, γ 20;
     /// rotation λ 2, K 20 (roll 40), φ 0.1, γ 20), for comparison.
     pub fn spec_table() -> Self {
         let trans = AnfsgaDof {
@@ -163,7 +166,7 @@ pub enum ApproximatorInputs {
     /// f(x | θ) on the *state* x; this is that choice, the same as the ANS controller's
     /// default RBF inputs.
     BodyState,
-    /// Per earth-frame DOF, the errors (e_j/E_j, ė_j/Ė_j): controllers spec §3.3 as written.
+    /// Per earth-frame DOF, the errors (e_j/E_j, ė_j/Ė_j): the standard form.
     Errors,
 }
 
@@ -193,8 +196,8 @@ pub struct AnfsgaSettings {
 impl AnfsgaSettings {
     /// Defaults for control period `period` (s) and force limits `tau_max`: body-state
     /// approximators, σ_mf = 0.35, σ = 1e-5 (leakage rate γσ = 0.1 /s at the default
-    /// γ = 1e4; the spec's 1e-3 with this γ would forget in 0.1 s), θ_max = 200 (the spec's 30
-    /// cannot hold the ≈ 45 m/s² of sway cross-flow drag), the spec's switching rule base.
+    /// γ = 1e4; the standard form's 1e-3 with this γ would forget in 0.1 s), θ_max = 200 (its
+    /// 30 cannot hold the ≈ 45 m/s² of sway cross-flow drag), the standard switching rule base.
     pub fn new(period: f64, tau_max: Tau) -> Self {
         let inputs = ApproximatorInputs::BodyState;
         Self {
@@ -210,8 +213,8 @@ impl AnfsgaSettings {
     }
 
     /// Default input scales: body speeds ±2.5 m/s, rates ±1.5 rad/s, roll and pitch ±π/2
-    /// (BodyState, as the ANS controller); E = Ė = [1, 1, 1, 0.5, 0.5, 0.5] (Errors, spec
-    /// §1.3).
+    /// (BodyState, as the ANS controller); E = Ė = [1, 1, 1, 0.5, 0.5, 0.5] (Errors: m, m/s
+    /// for translation, rad, rad/s for rotation).
     pub fn default_scales(inputs: ApproximatorInputs) -> [[f64; 2]; 6] {
         use std::f64::consts::FRAC_PI_2;
         match inputs {

@@ -2,11 +2,12 @@
 //! Vaidyanathan (2016, "Diving autopilot design for underwater vehicles using an adaptive
 //! neuro-fuzzy sliding mode controller", in *Advances and Applications in Nonlinear Control
 //! Systems*, Springer, 477–503; the seed paper's ref. [18]). Only its introduction was
-//! available: this is the standard-form reconstruction of controllers spec §3.4 (fuzzy
-//! sliding-mode control whose rule consequents adapt online), applied **decentralised per
-//! DOF on the fully actuated model**.
+//! available: this is a reconstruction in the standard form of its family (fuzzy
+//! sliding-mode control whose rule consequents adapt online;
+//! `docs/baselines.md#anfsmc-baselinesanfsmc`),
+//! applied **decentralised per DOF on the fully actuated model**.
 //!
-//! Per DOF j, at each control step (order of spec §1.7):
+//! Per DOF j, at each control step (in the order of `docs/controllers.md#the-law-step-by-step`):
 //!
 //! ```text
 //! s_j    = ė_j + λ_j e_j
@@ -21,12 +22,12 @@
 //! then direction-preserving saturation at τ_max. On the nominal plant the equivalent
 //! control gives η̈ = η̈_d + Λė + u_nf, i.e. ṡ_j = −u_nf,j (plus the model error): the rule
 //! table's output has the sign of s, and V = ½s² + w̃ᵀw̃/(2γ) gives the gradient law on
-//! s·ṡ above (spec §3.4). The central rules then act as an adaptive integral term, and the
+//! s·ṡ above. The central rules then act as an adaptive integral term, and the
 //! leakage pulls towards the initial table.
 //!
 //! **Model knowledge: the full nominal model** (M₀, C₀, D₀, g₀ and the kinematics) in the
 //! equivalent control — the standard form of this family, and more than ANS and ANFSGA know
-//! (M₀ only). Reports must state this asymmetry (spec §3.1).
+//! (M₀ only). Reports must state this asymmetry (`docs/baselines.md#model-knowledge-and-fairness`).
 
 use crate::BaselineError;
 use crate::anfsga::{non_negative, positive, validate_common};
@@ -39,7 +40,7 @@ use auv_core::{
 use auv_dynamics::Remus;
 use auv_dynamics::kinematics::Attitude;
 
-/// One DOF's parameters (spec §3.4 table; bounds ours, for the "fair tuning" option).
+/// One DOF's parameters (bounds ours, for the "fair tuning" option).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AnfsmcDof {
     /// Sliding-surface slope λ_j (1/s).
@@ -57,8 +58,8 @@ pub struct AnfsmcDof {
 impl AnfsmcDof {
     /// Parameter stems in vector order.
     pub const STEMS: [&'static str; 5] = ["lambda", "k0", "phi_s", "phi_sdot", "gamma"];
-    /// Bounds and encodings of [λ, K₀, φ_s, φ_ṡ, γ] (ours; the spec gives none): λ as
-    /// ANFSGA's (spec §3.3), the scale parameters in log₁₀ over three to six decades around
+    /// Bounds and encodings of [λ, K₀, φ_s, φ_ṡ, γ] (ours; the source gives none): λ as
+    /// ANFSGA's, the scale parameters in log₁₀ over three to six decades around
     /// the defaults, γ up to 1e5 as ANFSGA's (normalised firing strengths).
     pub const BOUNDS: [ParamBound; 5] = [
         ParamBound {
@@ -107,10 +108,12 @@ impl Default for AnfsmcParams {
 impl AnfsmcParams {
     /// The hand-set defaults (the paper does not tune ANFSMC): translation λ 1.5, K₀ 10,
     /// φ_s 0.5, φ_ṡ 10, γ 1000; rotation λ 2, K₀ 20, φ_s 0.25, φ_ṡ 5, γ 1000. Against the
-    /// spec's table: K₀ ×5/×4 (the table's 2 m/s² cannot reject the current's unmodelled
+    /// standard-form table ([`AnfsmcParams::spec_table`]): K₀ ×5/×4 (the table's 2 m/s²
+    /// cannot reject the current's unmodelled
     /// cross-flow drag), φ_ṡ ×5 (the differenced ṡ is noisy under waves; with the table's
     /// φ_ṡ the adapted consequents chatter on it and roll saturates), γ ×50–100 (normalised
-    /// firing strengths, see [`AnfsmcDof::BOUNDS`]). `docs/baselines-anfs.md` has the figures.
+    /// firing strengths, see [`AnfsmcDof::BOUNDS`]). `docs/baselines.md#anfsmc-baselinesanfsmc` has
+    /// the figures.
     pub fn hand_set() -> Self {
         let trans = AnfsmcDof {
             lambda: 1.5,
@@ -131,7 +134,8 @@ impl AnfsmcParams {
         }
     }
 
-    /// Controllers spec §3.4's table.
+    /// The standard-form table of the reconstruction (`docs/baselines.md#anfsmc-baselinesanfsmc`):
+    /// translation λ 1.5, K₀ 2, φ_s 0.5, φ_ṡ 2, γ 10; rotation λ 2, K₀ 5, φ_s 0.25, φ_ṡ 1, γ 20.
     pub fn spec_table() -> Self {
         let trans = AnfsmcDof {
             lambda: 1.5,
@@ -173,9 +177,9 @@ pub struct AnfsmcSettings {
 }
 
 impl AnfsmcSettings {
-    /// Defaults for control period `period` (s) and force limits `tau_max`: spec §3.4's
-    /// σ_mf = 0.35, σ = 1e-3, inputs clipped to ±1.5, ṡ filter 50 ms; w_max = 500 (the
-    /// spec's 50 is below the ≈ 45 m/s² of sway cross-flow drag the consequents may have to
+    /// Defaults for control period `period` (s) and force limits `tau_max`: the standard
+    /// form's σ_mf = 0.35, σ = 1e-3, inputs clipped to ±1.5, ṡ filter 50 ms; w_max = 500 (its
+    /// 50 is below the ≈ 45 m/s² of sway cross-flow drag the consequents may have to
     /// hold when the nominal model is wrong).
     pub fn new(period: f64, tau_max: Tau) -> Self {
         Self {

@@ -1,9 +1,9 @@
-//! Fuzzy machinery shared by the two fuzzy sliding-mode baselines (ANFSGA, controllers spec
-//! §3.3; ANFSMC, spec §3.4), written once:
+//! Fuzzy machinery shared by the two fuzzy sliding-mode baselines (ANFSGA and ANFSMC,
+//! `docs/baselines.md#shared-fuzzy-machinery-baselinesfuzzy`), written once:
 //!
 //! * membership functions: Gaussian, μ(x) = exp(−(x − c)²/(2w²)), and triangular,
 //!   μ(x) = max(0, 1 − |x − c|/w), whose outermost sets are *shoulders* (membership 1 beyond
-//!   their centre, the "saturated beyond ±1" of spec §3.3);
+//!   their centre: the switching partition is "saturated beyond ±1");
 //! * a [`Partition`] of one input: named sets, validated (non-empty, finite strictly
 //!   increasing centres, finite widths > 0) and required to **cover** its declared input range:
 //!   at every point of the range the total membership Σₖ μₖ(x) is at least
@@ -16,7 +16,7 @@
 //!   1994, *Adaptive Fuzzy Systems and Control*, ch. 9). An adaptive controller keeps its own
 //!   consequent vector θ and uses [`RuleBase::firing`] (ξ) for both the output and the
 //!   gradient of the adaptation law;
-//! * the single-input switching rule base of spec §3.3 ([`switching_rule_base`]), which equals
+//! * the single-input switching rule base of ANFSGA ([`switching_rule_base`]), which equals
 //!   sat(x) exactly (tested on a dense grid).
 //!
 //! Nothing here allocates after construction: memberships and firing strengths live in
@@ -32,7 +32,8 @@ pub const MAX_INPUTS: usize = 2;
 pub const MAX_RULES: usize = MAX_SETS * MAX_SETS;
 /// Coverage threshold ε: a partition must give every point of its declared range a total
 /// membership Σₖ μₖ(x) ≥ ε, and a rule base every point of its input box a total firing
-/// Σᵣ μᵣ(x) ≥ ε^D (D inputs). ε = 0.25 admits the spec's partitions (the 5 Gaussians of width
+/// Σᵣ μᵣ(x) ≥ ε^D (D inputs). ε = 0.25 admits the standard-form partitions (the 5 Gaussians of
+/// width
 /// 0.35 on centres {−1, …, 1} give 0.36 at ±1.5, the edge of the ANFSMC input range) and
 /// rejects partitions with gaps, where the normalisation ξ = μ/Σμ would divide by almost
 /// nothing and the output jump between distant consequents.
@@ -592,7 +593,7 @@ impl<const D: usize> RuleBase<D> {
     }
 }
 
-/// The single-input switching rule base of controllers spec §3.3 on σ̄ = s/φ: seven uniform
+/// The single-input switching rule base of ANFSGA on σ̄ = s/φ: seven uniform
 /// triangular sets NB, NM, NS, ZE, PS, PM, PB centred at {−1, −2/3, −1/3, 0, 1/3, 2/3, 1}
 /// with half base 1/3 (the outer two saturated beyond ±1), and the rules
 /// "IF σ̄ is Xₖ THEN u is Xₖ" with singleton consequents at the same centres.
@@ -608,7 +609,7 @@ pub fn switching_rule_base() -> RuleBase<1> {
     RuleBase::grid([p], |[k]| centres[k]).expect("the switching rule base is valid")
 }
 
-/// The 5 × 5 Gaussian grid of spec §3.3–§3.4 on two normalised inputs: centres
+/// The 5 × 5 Gaussian grid of ANFSGA and ANFSMC on two normalised inputs: centres
 /// {−1, −0.5, 0, 0.5, 1}, width `sigma`, declared range [−`range`, `range`] on both inputs,
 /// consequents `consequent([i, j])`.
 pub fn gaussian_grid(
@@ -751,7 +752,7 @@ mod tests {
             None,
         ));
         assert!(e.starts_with("s.range"), "{e}");
-        // The spec's ANFSMC partition covers ±1.5 (0.36 at the edge).
+        // The standard-form ANFSMC partition covers ±1.5 (0.36 at the edge).
         assert!(p.with_range((-1.5, 1.5)).is_ok());
     }
 

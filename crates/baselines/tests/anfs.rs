@@ -1,5 +1,7 @@
-//! ANFSGA and ANFSMC one step at a time: the interface rules of controllers spec §3.1 and
-//! §1.7 (saturation, conditional integration, reset, no NaN), and a short local closed loop
+//! ANFSGA and ANFSMC one step at a time: the interface rules of
+//! `docs/baselines.md#model-knowledge-and-fairness` and
+//! `docs/controllers.md#the-law-step-by-step` (saturation, conditional integration, reset, no NaN),
+//! and a short local closed loop
 //! (RK4 on the quaternion form, 10-ms zero-order hold, the paper's case eqs. 59–61) that
 //! checks convergence without the `experiments` crate (which depends on this one).
 

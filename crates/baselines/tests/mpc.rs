@@ -338,7 +338,7 @@ fn qpso_approaches_the_linearised_qp_optimum() {
             / 3.0;
         mean / qp.cost - 1.0
     };
-    // Measured (docs/baselines-mpc.md): 10×5 +614 %, 30×30 +93 %, 100×100 +1.5 %, and
+    // Measured (docs/baselines.md#4-figures): 10×5 +614 %, 30×30 +93 %, 100×100 +1.5 %, and
     // 400×200 −10 % (QPSO then beats the local SQP optimum of this non-convex problem).
     let gaps = [gap(10, 5), gap(30, 30), gap(100, 100)];
     eprintln!(

@@ -36,11 +36,11 @@ pub enum Preset {
     /// Everything off (the paper's values are kept, disabled, as a base for overrides).
     #[default]
     None,
-    /// Low sea state, weak current, ±10 % (the spec's `mild`); depth attenuation on.
+    /// Low sea state, weak current, ±10 %; depth attenuation on.
     Calm,
-    /// The spec's default reading of the paper: H_s 0.5 m, 0.3 m/s current, ±20 %.
+    /// Our default reading of the paper: H_s 0.5 m, 0.3 m/s current, ±20 %.
     Paper,
-    /// Stress test (the spec's `severe`): H_s 1 m JONSWAP, 0.6 m/s, ±30 %, 2× lumped noise.
+    /// Stress test: H_s 1 m JONSWAP, 0.6 m/s, ±30 %, 2× lumped noise.
     Rough,
 }
 
@@ -78,7 +78,8 @@ impl std::fmt::Display for Preset {
 }
 
 /// Peak period of the modified Pierson–Moskowitz spectrum for `hs` (m):
-/// ω_p = (4·3.11/(5 H_s²))^{1/4} ≈ 1.256/√H_s (spec §4.2), T_p = 2π/ω_p. Used by the presets.
+/// ω_p = (4·3.11/(5 H_s²))^{1/4} ≈ 1.256/√H_s (Fossen 2011, §8.2.1), T_p = 2π/ω_p. Used by
+/// the presets.
 pub fn modified_pm_peak_period(hs: f64) -> f64 {
     TAU / (4.0 * 3.11 / (5.0 * hs * hs)).powf(0.25)
 }
@@ -214,7 +215,8 @@ impl DisturbanceSpec {
     /// the stochastic processes realised on [0, `horizon_s`] (held constant after it).
     ///
     /// The wave loads use the vehicle's dimensions, B = T = `diameter`, L = `length`, and its
-    /// ρ and g (spec B9). Components that are off, a zero H_s… cost nothing: a component is
+    /// ρ and g (`docs/disturbances.md#resolutions-of-the-papers-disturbance-model`). Components
+    /// that are off, a zero H_s… cost nothing: a component is
     /// left out of the set when it is disabled.
     pub fn realise(
         &self,

@@ -1,5 +1,5 @@
 //! Ocean current: constant, or speed and direction as bounded first-order Gauss–Markov
-//! processes in the earth (NED) frame (Fossen 2011, §8.3; the spec's §4.1).
+//! processes in the earth (NED) frame (Fossen 2011, §8.3; `docs/disturbances.md#ocean-current`).
 //!
 //! ```text
 //! V̇_c = −μ_V (V_c − V̄_c) + σ_V w_V,      V_min ≤ V_c ≤ V_max
@@ -9,9 +9,9 @@
 //!
 //! β_c is the NED direction the current flows *toward* (0 = north, π/2 = east), α_c its
 //! (constant) vertical angle. The model (auv-dynamics) rotates v_cⁿ into the body,
-//! ν_c = [Rᵀ v_cⁿ; 0], and uses ν_r = ν − ν_c in its hydrodynamic terms (the paper's eq. 3
-//! read as the relative-velocity model, spec §4.1 and B8); this crate supplies v_cⁿ and its
-//! NED time derivative v̇_cⁿ.
+//! ν_c = [Rᵀ v_cⁿ; 0], and uses ν_r = ν − ν_c in its hydrodynamic terms (paper eq. (3) read
+//! as the relative-velocity model, `docs/disturbances.md#ocean-current`); this crate supplies v_cⁿ
+//! and its NED time derivative v̇_cⁿ.
 //!
 //! The processes are realised at construction with the exact Gauss–Markov transition on a
 //! grid of step `grid_step`, clamped to the bounds after every step, and interpolated
@@ -140,7 +140,7 @@ impl CurrentSpec {
     }
 
     /// Realises the current up to `horizon` seconds from `rng` (the current's own stream).
-    /// The spec must be valid (see [`CurrentSpec::validate`]).
+    /// The settings must be valid (see [`CurrentSpec::validate`]).
     pub fn realise<R: Rng>(&self, horizon: f64, rng: &mut R) -> Result<Current, DisturbanceError> {
         if self.is_constant() {
             let v = ned_velocity(self.mean_speed, self.mean_direction, self.vertical_angle);

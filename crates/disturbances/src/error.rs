@@ -67,7 +67,7 @@ impl DisturbanceError {
     }
 }
 
-/// Checks helpers shared by the spec validators.
+/// Checks helpers shared by the settings validators.
 pub(crate) mod check {
     use super::DisturbanceError;
 

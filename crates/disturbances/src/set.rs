@@ -10,7 +10,7 @@ use auv_dynamics::{BodyCurrent, Remus, RemusParams, body_current};
 ///
 /// The components write disjoint parts of the [`Environment`] (current → `current`,
 /// `current_rate`; waves → `force`; lumped uncertainty → `acceleration`), so the set's
-/// environment is their sum (paper eq. 2: D = D_oc + D_wa, plus d_i). With no component it
+/// environment is their sum (paper eq. (2): D = D_oc + D_wa, plus d_i). With no component it
 /// is exactly [`Environment::CALM`], and a model under it reproduces the undisturbed model
 /// bit for bit.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -164,7 +164,8 @@ pub struct Realisation {
     pub disturbance: DisturbanceSet,
 }
 
-/// The *equivalent* current force D_oc (spec §4.1, for diagnostics only): the difference
+/// The *equivalent* current force D_oc of paper eq. (3) (for diagnostics only,
+/// `docs/disturbances.md#ocean-current`): the difference
 /// between the hydrodynamic forces at the relative velocity ν_r = ν − ν_c plus the
 /// added-mass term M_A ν̇_c, and the hydrodynamic forces at ν, i.e. what the current adds to
 /// the right-hand side of M_s ν̇ = ΣF. The paper's eq. (3) written this way is not circular.

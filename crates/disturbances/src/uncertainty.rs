@@ -1,4 +1,4 @@
-//! Model uncertainty (the d_i of the paper's Section 2; spec §4.3).
+//! Model uncertainty (the d_i of the paper's Section 2; `docs/disturbances.md#model-uncertainty`).
 //!
 //! (a) **Parametric plant perturbation**, drawn once per run and applied to the plant only
 //! (controllers keep the nominal [`RemusParams`]): every added-mass coefficient and every

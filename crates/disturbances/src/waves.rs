@@ -1,7 +1,7 @@
-//! First-order wave loads of the paper's eq. (4)–(5) from a sampled sea spectrum.
+//! First-order wave loads of paper eqs. (4)–(5) from a sampled sea spectrum.
 //!
-//! Sea state (Fossen 2011, §8.2.1; spec §4.2): the two-parameter Pierson–Moskowitz
-//! (Bretschneider / ITTC) spectrum
+//! Sea state (Fossen 2011, §8.2.1; `docs/disturbances.md#waves`): the two-parameter
+//! Pierson–Moskowitz (Bretschneider / ITTC) spectrum
 //!
 //! ```text
 //! S_PM(ω) = (5/16) H_s² ω_p⁴ ω⁻⁵ exp(−1.25 (ω_p/ω)⁴),     ω_p = 2π/T_p,   ∫S_PM dω = H_s²/16
@@ -14,8 +14,9 @@
 //! A_i = √(2 ∫_bin S dω) (≈ √(2 S(ω_i) Δω), but exact in variance), deep-water dispersion k_i = ω_i²/g = 2π/λ_i, phase φ_i ~ U[0, 2π)
 //! from the seed.
 //!
-//! Loads, body frame (the paper's eq. 4, with B, L, T the vehicle's breadth, length and
-//! draft; for REMUS B = T = diameter, L = length; spec B9):
+//! Loads, body frame (paper eq. (4), with B, L, T the vehicle's breadth, length and
+//! draft; for REMUS B = T = diameter, L = length:
+//! `docs/disturbances.md#resolutions-of-the-papers-disturbance-model`):
 //!
 //! ```text
 //! X_w = ρ g B L T cos χ_e Σ σ_i,     Y_w = −ρ g B L T sin χ_e Σ σ_i,     Z_w = K_w = M_w = 0,
@@ -176,7 +177,7 @@ impl WaveSpec {
 
     /// Draws the components from `rng` (the waves' own stream) and precomputes the load
     /// factors for a body of breadth `b`, length `l`, draft `draft` in water of density `rho`
-    /// under gravity `g`. The spec must be valid.
+    /// under gravity `g`. The settings must be valid.
     pub fn realise<R: Rng>(
         &self,
         b: f64,
@@ -326,7 +327,7 @@ impl Waves {
         self.components
     }
 
-    /// `true` if there are no components (never, for a validated spec).
+    /// `true` if there are no components (never, for validated settings).
     pub fn is_empty(&self) -> bool {
         self.components == 0
     }

@@ -12,7 +12,7 @@
 //! 4. one RK4 step of the [`QuaternionForm`] under the disturbance ([`DisturbanceSampling`]);
 //!    stop if the state is non-finite or |θ| ≥ 85°.
 //!
-//! A stopped run (controllers spec §1.7) returns the finite penalty
+//! A stopped run (`docs/experiments.md#failure-envelope-and-penalty`) returns the finite penalty
 //! J_fail = 1e5·(1 + (T − t_fail)/T) as its cost, `diverged = true` and the reason; the
 //! metrics of the samples taken so far are kept (`tracking_cost` is eq. 58 over them).
 //! An optimiser never sees NaN.
@@ -34,11 +34,13 @@ pub const TRAJECTORY_NAMES_FOR_DOCS: [&str; 3] = crate::reference::TRAJECTORY_NA
 
 /// Default control and integration step (s).
 pub const DEFAULT_STEP: f64 = 0.01;
-/// Failure envelope in pitch (controllers spec §1.7, §2.4): 85°.
+/// Failure envelope in pitch: 85°, a guard before the Euler singularity at 90°
+/// (`docs/experiments.md#failure-envelope-and-penalty`).
 pub const FAIL_PITCH: f64 = 85.0 * std::f64::consts::PI / 180.0;
-/// Failure envelope in position error (controllers spec §1.7): 100 m.
+/// Failure envelope in position error: 100 m (`docs/experiments.md#failure-envelope-and-penalty`).
 pub const FAIL_POSITION_ERROR: f64 = 100.0;
-/// Scale of the failure penalty J_fail = 1e5·(1 + (T − t_fail)/T) (spec §1.7).
+/// Scale of the failure penalty J_fail = 1e5·(1 + (T − t_fail)/T)
+/// (`docs/experiments.md#failure-envelope-and-penalty`).
 pub const FAIL_COST_SCALE: f64 = 1e5;
 
 /// How the disturbance is sampled within an RK4 step.
@@ -48,8 +50,9 @@ pub enum DisturbanceSampling {
     /// Evaluated at each of RK4's four stages (t, state of the stage): the disturbance is a
     /// pure function of (t, state), so this is RK4 applied to the disturbed vector field.
     PerStage,
-    /// Evaluated once at (t_k, x_k) and held over the step (zero-order hold, the spec §0
-    /// rule for stochastic parts): one evaluation instead of four. The default: on the
+    /// Evaluated once at (t_k, x_k) and held over the step (zero-order hold, the rule for
+    /// stochastic processes: `docs/controllers.md#conventions`): one evaluation instead of four.
+    /// The default: on the
     /// `paper` preset it changes the cost by far less than the seed-to-seed spread and is
     /// faster (figures in `docs/experiments.md`).
     #[default]
@@ -249,7 +252,7 @@ pub struct RunResult {
     pub metrics: Metrics,
     /// Eq. (58) over the samples taken (equal to `metrics.cost` for a complete run).
     pub tracking_cost: f64,
-    /// `true` when the run left the envelope (spec §1.7).
+    /// `true` when the run left the envelope (`docs/experiments.md#failure-envelope-and-penalty`).
     pub diverged: bool,
     /// Why it stopped, when it did.
     pub reason: Option<String>,
@@ -294,7 +297,9 @@ impl Reference for Evaluated<'_> {
     }
 }
 
-/// The penalty of spec §1.7 for a run of nominal duration `duration` stopped at `t_fail`.
+/// The penalty (`docs/experiments.md#failure-envelope-and-penalty`) for a run of nominal duration
+/// `duration` stopped at
+/// `t_fail`.
 pub fn failure_cost(duration: f64, t_fail: f64) -> f64 {
     FAIL_COST_SCALE * (1.0 + ((duration - t_fail) / duration).clamp(0.0, 1.0))
 }

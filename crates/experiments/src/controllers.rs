@@ -145,7 +145,8 @@ pub const STOCHASTIC_CONTROLLERS: [&str; 1] = ["qpso-mpc"];
 /// As [`build`], with the `seed` of a stochastic controller (QPSO-MPC's swarm; ignored by
 /// the deterministic controllers). `auvlab track --seed N` passes the run's seed.
 ///
-/// Model knowledge (controllers spec §3.1): `ans` and `anfsga` use the nominal mass matrix
+/// Model knowledge (`docs/baselines.md#model-knowledge-and-fairness`): `ans` and `anfsga` use the
+/// nominal mass matrix
 /// M₀ only; `anfsmc` the full nominal model in its equivalent control; `qpso-mpc` and
 /// `linear-mpc` the full nominal model for prediction; `ctc` is handed the model it is
 /// given (the yardstick runs it on the plant's own model).

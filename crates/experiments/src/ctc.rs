@@ -8,8 +8,8 @@
 //!
 //! makes the error dynamics ë + K_d ė + K_p e = 0 when the model is exact and τ is applied
 //! continuously. Gains K_p = ω², K_d = 2ω (critically damped, every DOF). The output is
-//! saturated direction-preservingly (controllers spec §1.7 step 8): ρ = max_i |τ_i|/τ_max,i,
-//! τ ← τ/ρ if ρ > 1. It has no internal state.
+//! saturated direction-preservingly (`docs/controllers.md#the-law-step-by-step`, step 8): ρ = max_i
+//! |τ_i|/τ_max,i, τ ← τ/ρ if ρ > 1. It has no internal state.
 //!
 //! G(ζ) = J̇ν + J M⁻¹(−C(ν)ν − D(ν)ν − g(η)) is `auv_dynamics::earth::lumped_g`, evaluated
 //! here with the trigonometric functions computed once per step (tested equal).
@@ -188,8 +188,8 @@ pub(crate) fn validate_tau_max(tau_max: &Tau) -> Result<(), ExperimentError> {
     Ok(())
 }
 
-/// Direction-preserving saturation (controllers spec §1.7 step 8): ρ = max_i |τ_i|/τ_max,i;
-/// if ρ > 1 returns (τ/ρ, true), else (τ, false).
+/// Direction-preserving saturation (`docs/controllers.md#the-law-step-by-step`, step 8): ρ = max_i
+/// |τ_i|/τ_max,i; if ρ > 1 returns (τ/ρ, true), else (τ, false).
 #[inline]
 pub fn saturate_direction(tau: &Tau, tau_max: &Tau) -> (Tau, bool) {
     let (scaled, rho) = auv_core::saturate_direction(tau, tau_max);

@@ -4,10 +4,12 @@
 //!
 //! * [`reference`]: the paper's references with analytic derivatives: case 1 (eq. 59–61),
 //!   the straight line of Fig. 7, the second path (eq. 62–63), by name ([`Trajectory`]);
-//! * [`metrics`]: ISE, IAE, robust Mp, the cost J of eq. (58) (controllers spec §1.9) and
-//!   the effort, chattering and tracking metrics of spec §6.2, accumulated online;
+//! * [`metrics`]: ISE, IAE, robust Mp, the cost J of paper eq. (58) made well-defined, and
+//!   the effort, chattering and tracking metrics
+//!   (`docs/experiments.md#metrics-experimentsmetrics`), accumulated online;
 //! * [`closed_loop`]: plant + disturbance + controller + reference at a fixed step, RK4 on
-//!   the quaternion form, zero-order hold, failure envelope and penalty (spec §1.7);
+//!   the quaternion form, zero-order hold, failure envelope and penalty
+//!   (`docs/experiments.md#failure-envelope-and-penalty`);
 //! * [`ComputedTorque`]: the exact-model yardstick controller;
 //! * [`controllers`]: controllers by name, and their tunable vectors ([`TunableSpace`]);
 //! * [`protocol`]: the options between the well-posed defaults and the paper's literal case 1

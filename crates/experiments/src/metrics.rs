@@ -1,5 +1,6 @@
-//! The paper's cost (eq. 58, made well-defined by controllers spec §1.9) and the extra
-//! metrics of spec §6.2, accumulated online, one sample per step, no per-step storage.
+//! The paper's cost (paper eq. (58), made well-defined:
+//! `docs/experiments.md#metrics-experimentsmetrics`) and the
+//! extra metrics, accumulated online, one sample per step, no per-step storage.
 //!
 //! On the step grid t_k = k·h, k = 0..N, with e_k = η_d(t_k) − η(t_k) (angles wrapped):
 //!
@@ -20,9 +21,10 @@
 //!
 //! Control metrics over the N inputs τ_k held on [t_k, t_k+1) (zero-order hold):
 //! effort_j = ∫|τ_j| dt = Σ_k h|τ_j,k| (exact for the held input; N or N·m times s),
-//! chattering_j = Σ_k |τ_j,k+1 − τ_j,k| (total variation, N or N·m; spec §6.2's TV_j is this
-//! divided by T), saturation fraction = saturated steps / N. Tracking after a settling time
-//! t_s (default 5 s, spec §6.2): rms_j = √(mean over t_k ≥ t_s of e²_j,k) and
+//! chattering_j = Σ_k |τ_j,k+1 − τ_j,k| (total variation, N or N·m; divided by T it is the
+//! total-variation rate in N/s), saturation fraction = saturated steps / N. Tracking after a
+//! settling time
+//! t_s (default 5 s, after the initial transient): rms_j = √(mean over t_k ≥ t_s of e²_j,k) and
 //! peak_j = max over t_k ≥ t_s of |e_j,k|.
 
 use crate::ExperimentError;
@@ -31,10 +33,11 @@ use auv_core::{Eta, Tau, wrap_angle};
 use serde::Serialize;
 use std::f64::consts::PI;
 
-/// |e_j(0)| below which a DOF counts as starting on its reference: Mp_j = 0 (spec §1.9).
+/// |e_j(0)| below which a DOF counts as starting on its reference: Mp_j = 0
+/// (`docs/experiments.md#metrics-experimentsmetrics`).
 pub const MP_EPSILON: f64 = 1e-3;
 
-/// Default settling time (s) before the RMS and peak errors are taken (spec §6.2).
+/// Default settling time (s) before the RMS and peak errors are taken.
 pub const DEFAULT_SETTLE_TIME: f64 = 5.0;
 
 /// |ζ_j| (m for x, y, z; rad for φ, θ, ψ) below which the paper's literal

@@ -1,4 +1,5 @@
-//! The paper's reference trajectories with analytic derivatives (controllers spec §2).
+//! The paper's reference trajectories with analytic derivatives
+//! (`docs/experiments.md#references-experimentsreference`).
 //!
 //! Every reference returns (η_d, η̇_d, η̈_d) in closed form; nothing is finite-differenced.
 //! Steps (the depth step of eq. 61 and the attitude set-points) go through a
@@ -38,7 +39,7 @@ pub const TRAJECTORY_NAMES: [&str; 3] = ["paper", "straight", "spiral"];
 /// ```
 ///
 /// s(0) = ṡ(0) = 0, s̈(0) = 1/τ², no overshoot (critically damped). τ = 0 is the true step
-/// of the paper (s = 1 for t ≥ 0, derivatives zero, no impulse: controllers spec §2.1).
+/// of the paper (s = 1 for t ≥ 0, derivatives zero, no impulse).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Prefilter {
     tau: f64,
@@ -94,7 +95,8 @@ fn set_step(p: &mut ReferencePoint, j: usize, amplitude: f64, s: (f64, f64, f64)
     p.eta_ddot[j] = amplitude * s.2;
 }
 
-/// The paper's case 1, eqs. (59)–(61) (controllers spec §2.1):
+/// The paper's case 1, paper eqs. (59)–(61)
+/// (`docs/experiments.md#references-experimentsreference`):
 ///
 /// ```text
 /// X_d = 4 cos(πt/10),  Y_d = 3 sin(πt/5),  Z_d = 1 m · s(t)
@@ -167,7 +169,8 @@ impl Reference for PaperCase1 {
     }
 }
 
-/// The straight line of Fig. 7, which the paper does not specify; controllers spec §2.2:
+/// The straight line of Fig. 7, which the paper does not specify
+/// (`docs/experiments.md#references-experimentsreference`):
 ///
 /// ```text
 /// x_d = U t cos χ,  y_d = U t sin χ,  z_d = depth · s(t),  φ_d = θ_d = 0,  ψ_d = χ s(t)
@@ -221,13 +224,15 @@ impl Reference for StraightLine {
     }
 }
 
-/// The paper's second path, eqs. (62)–(63) (controllers spec §2.3):
+/// The paper's second path, paper eqs. (62)–(63)
+/// (`docs/experiments.md#references-experimentsreference`):
 ///
 /// ```text
 /// r(t) = 0.05 (100 + 10 cos(36t/50)),   X_d = r cos(6t/50),   Y_d = r sin(6t/50)
 /// ```
 ///
-/// a circle of mean radius 5 m with a ±0.5 m wobble. The missing components (spec B7):
+/// a circle of mean radius 5 m with a ±0.5 m wobble. The missing components (ours,
+/// `docs/experiments.md#references-experimentsreference`):
 /// Z_d = 1 m · s(t) (the case-1 depth step through the [`Prefilter`]), φ_d = θ_d = 0,
 /// ψ_d = atan2(Ẏ_d, Ẋ_d), the path-tangent heading, unwrapped, with
 /// ψ̇_d = (ẊŸ − ẎẌ)/(Ẋ² + Ẏ²) and
@@ -343,7 +348,8 @@ fn zero_point() -> ReferencePoint {
 pub enum Trajectory {
     /// Case 1, eqs. (59)–(61).
     Paper(PaperCase1),
-    /// The straight line of Fig. 7 (spec §2.2).
+    /// The straight line of Fig. 7 (not specified by the paper;
+    /// `docs/experiments.md#references-experimentsreference`).
     Straight(StraightLine),
     /// The second path, eqs. (62)–(63).
     Spiral(Spiral),
@@ -376,8 +382,9 @@ impl Trajectory {
         }
     }
 
-    /// The default initial state: at rest at the origin for `paper` and `straight` (spec
-    /// §2.1–2.2), at rest on the path, η(0) = η_d(0), for `spiral` (spec §2.3).
+    /// The default initial state: at rest at the origin for `paper` and `straight`, at rest
+    /// on the path, η(0) = η_d(0), for `spiral` (the paper states none:
+    /// `docs/experiments.md#references-experimentsreference`).
     pub fn initial_state(&self) -> VehicleState {
         let nu = auv_core::Nu::zeros();
         match self {

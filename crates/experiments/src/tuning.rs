@@ -11,8 +11,8 @@
 //! the candidate, so a tuning run is bit-identical whatever the thread count.
 //!
 //! ANSIGWO is [`tune`] with `controller = "ans"` and `Algorithm::Igwo`; ANFSGA is
-//! `controller = "anfsga"` with `Algorithm::Ga` (controllers spec §3.1: same cost, same
-//! tuning seed, the paper's 370 iterations × population).
+//! `controller = "anfsga"` with `Algorithm::Ga` (`docs/baselines.md#model-knowledge-and-fairness`:
+//! same cost, same tuning seed, the paper's 370 iterations × population).
 
 use crate::ExperimentError;
 use crate::case::Case;

@@ -1,9 +1,9 @@
 //! The fuzzy sliding-mode baselines ANFSGA and ANFSMC (crate `baselines`) in the closed loop
 //! of `experiments`: tracking of the paper's case without disturbances (peak and RMS errors
-//! after 5 s, the cost of eq. 58, saturation), determinism, and a disturbed run.
+//! after 5 s, the cost of paper eq. (58), saturation), determinism, and a disturbed run.
 //!
 //! `cargo test --release -p experiments --test anfs -- --ignored --nocapture` prints the
-//! figures of `docs/baselines-anfs.md` (8 seeds of the `paper` preset).
+//! figures of `docs/baselines.md` ("Measured"; 8 seeds of the `paper` preset).
 
 use auv_core::{Controller, NoDisturbance};
 use auv_dynamics::Remus;
@@ -132,8 +132,8 @@ fn anfsmc_tracks_the_paper_case() {
 
 #[test]
 fn the_spec_table_is_a_weaker_anfsga() {
-    // What the departures from spec §3.3 buy (docs/baselines-anfs.md): the spec's table,
-    // error inputs and |θ| ≤ 30 leave decimetres of error on this vehicle.
+    // What the departures from the standard form buy (docs/baselines.md#anfsga-baselinesanfsga):
+    // the standard-form table, error inputs and |θ| ≤ 30 leave decimetres of error on this vehicle.
     let model = Remus::prestero();
     let settings = AnfsgaSettings {
         theta_max: 30.0,
@@ -218,7 +218,7 @@ fn disturbed_runs_stay_bounded() {
 }
 
 #[test]
-#[ignore = "prints the figures of docs/baselines-anfs.md"]
+#[ignore = "prints the figures of docs/baselines.md"]
 fn report() {
     let model = Remus::prestero();
     let base = AnfsgaSettings::new(STEP, DEFAULT_TAU_MAX);
@@ -250,7 +250,7 @@ fn report() {
             ),
         ),
         (
-            "anfsga spec §3.3 as written".into(),
+            "anfsga standard form".into(),
             mk_ga(AnfsgaParams::spec_table(), &spec_ga),
         ),
         (
@@ -261,7 +261,7 @@ fn report() {
             ),
         ),
         (
-            "anfsmc spec §3.4 table".into(),
+            "anfsmc standard form".into(),
             mk_mc(AnfsmcParams::spec_table(), spec_mc),
         ),
     ];

@@ -1,6 +1,6 @@
 //! QPSO-MPC and the clarabel linear MPC in the experiments' closed loop on the paper's case 1
-//! (eqs. 59–61): bounded tracking error, no permanent saturation, never NaN, the cost J of
-//! eq. (58). Figures in `docs/baselines-mpc.md`.
+//! (paper eqs. (59)–(61)): bounded tracking error, no permanent saturation, never NaN, the
+//! cost J of paper eq. (58). Figures in `docs/baselines.md#4-figures`.
 
 use auv_core::NoDisturbance;
 use auv_dynamics::Remus;

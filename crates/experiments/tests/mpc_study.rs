@@ -1,4 +1,4 @@
-//! The QPSO-MPC budget study of `docs/baselines-mpc.md` (ignored: minutes of CPU).
+//! The QPSO-MPC budget study of `docs/baselines.md#4-figures` (ignored: minutes of CPU).
 //!
 //! `cargo test --release -p experiments --test mpc_study -- --ignored --nocapture`
 //!

@@ -2,7 +2,8 @@
 //!
 //! 1. regression (LMS reading, `s = ŷ − y`) of `f(x₁, x₂) = sin(x₁)·cos(x₂)` sampled along a
 //!    trajectory, and
-//! 2. the sliding-mode reading (controllers-spec §1.12 T1): a double integrator `ẍ = f + a`
+//! 2. the sliding-mode reading (the sign test T1, `docs/controllers.md#tests-that-pin-the-law`):
+//!    a double integrator `ẍ = f + a`
 //!    with an unknown constant force `f = 2`, where the network learns `f̂ → f` from the
 //!    sliding variable `s = ė + c·e` alone.
 //!

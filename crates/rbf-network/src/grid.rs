@@ -165,7 +165,7 @@ impl GridAxis {
     }
 }
 
-/// A tensor-product grid of Gaussian nodes (controllers-spec §1.3).
+/// A tensor-product grid of Gaussian nodes (`docs/rbf-network.md#the-basis`).
 ///
 /// Node `i ↔ (i_0, …, i_{D−1})` (row-major: the **last** input varies fastest) has centre
 /// `c_i = (c_{0,i_0}, …, c_{D−1,i_{D−1}})` and activation
@@ -176,8 +176,8 @@ impl GridAxis {
 ///
 /// i.e. the standard Gaussian `exp(−‖x − c_i‖²/(2b²))` when all widths are equal. (The
 /// paper's printed `h_j = exp(‖e − π_j‖/2b_j²)` lacks the minus sign and the square: a typo,
-/// resolution A2 of controllers-spec §1.11.) Each node's activation is in `(0, 1]` for inputs
-/// near the grid, and may underflow to 0 far from it.
+/// resolution A2 of `docs/controllers.md#resolutions-of-the-papers-ambiguities`.) Each node's
+/// activation is in `(0, 1]` for inputs near the grid, and may underflow to 0 far from it.
 ///
 /// Evaluation costs two `exp` per input dimension plus one multiply per node, instead of one
 /// `exp` per node; see [`GridAxis`] for the recurrence and `docs/rbf-network.md` for its
@@ -216,7 +216,7 @@ impl GaussianGrid {
     ///
     /// ```
     /// # use rbf_network::GaussianGrid;
-    /// // The controllers-spec §1.3 default: 5 × 5 centres on [−1, 1]², width 0.5.
+    /// // The controller's default: 5 × 5 centres on [−1, 1]², width 0.5.
     /// let g = GaussianGrid::from_specs(&[(-1.0, 1.0, 5, 0.5), (-1.0, 1.0, 5, 0.5)])?;
     /// assert_eq!(g.n_nodes(), 25);
     /// # Ok::<(), rbf_network::Error>(())

@@ -2,9 +2,10 @@
 //! evaluation and a bounded online weight-adaptation law.
 //!
 //! Domain-free: vectors in, scalars out. The adaptive neural sliding-mode controller uses one
-//! network per degree of freedom (controllers-spec §1.3): inputs `x = [e/E, ė/Ė, …]`,
-//! `m` Gaussian nodes on a grid, output `f̂ = Ŵᵀh(x)` (paper eqs. 11–12), adapted online by
-//! `Ŵ̇ = −γ(s·h + σŴ)` with projection `‖Ŵ‖ ≤ W_max` (§1.4).
+//! network per degree of freedom (`docs/controllers.md#the-networks-inputs`): inputs
+//! `x = [e/E, ė/Ė, …]`, `m` Gaussian nodes on a grid, output `f̂ = Ŵᵀh(x)`
+//! (paper eqs. (11)–(12)), adapted online by `Ŵ̇ = −γ(s·h + σŴ)` with projection
+//! `‖Ŵ‖ ≤ W_max` (`docs/controllers.md#weight-adaptation`).
 //!
 //! * [`GaussianGrid`]: tensor-product grid, `h_i(x) = Π_d exp(−(x_d − c_{d,i_d})²/(2b_d²))`,
 //!   evaluated with two `exp` per input (a multiplicative recurrence along each axis) instead
@@ -16,9 +17,9 @@
 //!
 //! ```
 //! use rbf_network::{AdaptationLaw, GaussianGrid, RbfNetwork};
-//! let grid = GaussianGrid::uniform(2, -1.0, 1.0, 5, 0.5)?; // spec §1.3 default
+//! let grid = GaussianGrid::uniform(2, -1.0, 1.0, 5, 0.5)?; // 5 × 5 on [−1, 1]², width 0.5
 //! let mut net = RbfNetwork::new(grid)?;
-//! let law = AdaptationLaw::new(20.0, 1e-3, 50.0)?;        // spec §1.4 defaults
+//! let law = AdaptationLaw::new(20.0, 1e-3, 50.0)?;        // γ, σ, W_max: the defaults
 //! let x = [0.2, -0.3];
 //! let target = 1.5;
 //! for _ in 0..200 {

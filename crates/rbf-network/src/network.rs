@@ -4,8 +4,9 @@ use crate::basis::{Basis, ScatteredGaussians};
 use crate::error::{Error, check_input, check_len};
 use crate::grid::GaussianGrid;
 
-/// Parameters of the adaptation law of controllers-spec §1.4 (Liu's RBF adaptive
-/// sliding-mode law with σ-modification and norm projection):
+/// Parameters of the adaptation law (`docs/controllers.md#weight-adaptation`: the RBF adaptive
+/// sliding-mode law of Sanner & Slotine 1992 and Liu 2013 with σ-modification and norm
+/// projection):
 ///
 /// ```text
 /// Ŵ̇ = −γ ( s · h(x) + σ · Ŵ ),   then  Ŵ ← Ŵ · W_max/‖Ŵ‖  if ‖Ŵ‖ > W_max
@@ -14,11 +15,11 @@ use crate::grid::GaussianGrid;
 /// * `gamma` (γ ≥ 0): learning rate; γ = 0 freezes the weights.
 /// * `sigma` (σ ≥ 0): leakage (σ-modification); the weights decay with time constant
 ///   `1/(γσ)` when the excitation `s·h` vanishes. It gives uniform ultimate boundedness
-///   (the `−σW̃ᵀŴ` term of the Lyapunov derivative, §1.4).
+///   (the `−σW̃ᵀŴ` term of the Lyapunov derivative).
 /// * `w_max` (> 0, may be `+∞` for no projection): radius of the Euclidean ball the weights
 ///   are projected onto after each step, a hard bound independent of σ.
 ///
-/// Defaults (controllers-spec §1.4): γ = 20, σ = 1e-3, W_max = 50.
+/// Defaults: γ = 20, σ = 1e-3, W_max = 50.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdaptationLaw {
     gamma: f64,
@@ -74,13 +75,14 @@ impl AdaptationLaw {
 }
 
 /// A radial-basis-function network with one scalar output,
-/// `ŷ(x) = Ŵᵀ h(x) = Σ_i Ŵ_i h_i(x)` (the paper's eqs. 11–12, `Ĝ = Ŵ₁ᵀH(ζ)`,
-/// `D̂ = Ŵ₂ᵀH(ζ)`, lumped into one network per DOF as in controllers-spec §1.3).
+/// `ŷ(x) = Ŵᵀ h(x) = Σ_i Ŵ_i h_i(x)` (paper eqs. (11)–(12), `Ĝ = Ŵ₁ᵀH(ζ)`,
+/// `D̂ = Ŵ₂ᵀH(ζ)`, lumped into one network per DOF: `docs/controllers.md#the-networks-inputs`).
 ///
 /// The activation buffer and the weights are allocated once, in the constructor; `evaluate`,
 /// `gradient` and `adapt` never allocate. `evaluate` keeps `h(x)` so that the following
-/// `adapt` uses the activations of the same input (the normative control-step order of
-/// controllers-spec §1.7: evaluate at step 4, adapt at step 9). Weights start at 0.
+/// `adapt` uses the activations of the same input (the control-step order of
+/// `docs/controllers.md#the-law-step-by-step`: evaluate at step 4, adapt at step 9). Weights
+/// start at 0.
 ///
 /// ```
 /// use rbf_network::{AdaptationLaw, GaussianGrid, RbfNetwork};
@@ -238,7 +240,7 @@ impl<B: Basis> RbfNetwork<B> {
         Ok(y)
     }
 
-    /// One explicit-Euler step of the law of controllers-spec §1.4 with the activations `h`
+    /// One explicit-Euler step of the law of [`AdaptationLaw`] with the activations `h`
     /// of the last [`evaluate`](Self::evaluate):
     ///
     /// ```text
@@ -248,8 +250,8 @@ impl<B: Basis> RbfNetwork<B> {
     /// **Sign convention.** This is `Ŵ̇ = −γ s h`, correct when the error is
     /// `e = reference − actual`, `s = ė + c e`, and the estimate `f̂ = Ŵᵀh` is *subtracted*
     /// in the control (`v = ÿ_d + cė − f̂ − Q`): then `ṡ = Q + (f̂ − f)` and
-    /// `V = s²/2 + W̃ᵀW̃/(2γ)` gives `V̇ = sQ − sε − σW̃ᵀŴ` (§1.4). With the opposite
-    /// convention (e = actual − reference, or f̂ added) pass `−s`. Test T1 (§1.12) in
+    /// `V = s²/2 + W̃ᵀW̃/(2γ)` gives `V̇ = sQ − sε − σW̃ᵀŴ`. With the opposite
+    /// convention (e = actual − reference, or f̂ added) pass `−s`. The sign test in
     /// `tests/adaptation.rs` pins this sign.
     ///
     /// In the regression reading (`s` = prediction error `ŷ − y` on a sample), this is the

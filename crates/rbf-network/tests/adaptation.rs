@@ -1,4 +1,5 @@
-//! The adaptation law: sign (controllers-spec §1.12 T1), learning a known function, the
+//! The adaptation law: sign (T1, `docs/controllers.md#tests-that-pin-the-law`), learning a
+//! known function, the
 //! projection bound and the leakage.
 
 use rbf_network::{AdaptationLaw, GaussianGrid, RbfNetwork};
@@ -10,9 +11,10 @@ struct T1 {
     max_norm: f64,
 }
 
-/// controllers-spec §1.12 T1: ẍ = f + a, f = 2 (unknown), x(0) = 0.5, x_d = 0, c = 1,
+/// T1: ẍ = f + a, f = 2 (unknown), x(0) = 0.5, x_d = 0, c = 1,
 /// Q = −5s, γ = 20, σ = 1e-3, W_max = 50, 25-node network on x = [e, ė], dt = 0.005, 20 s.
-/// Control (§1.1): a = ẍ_d + c·ė − f̂ − Q, e = x_d − x, s = ė + c·e, so ṡ = Q + f̂ − f.
+/// Control (`docs/controllers.md#the-law-step-by-step`): a = ẍ_d + c·ė − f̂ − Q, e = x_d − x, s = ė
+/// + c·e, so ṡ = Q + f̂ − f.
 /// `sign = +1` is the law as implemented (Ŵ̇ = −γ s h); `−1` feeds −s (the wrong sign).
 fn run_t1(sign: f64) -> T1 {
     let grid = GaussianGrid::uniform(2, -1.0, 1.0, 5, 0.5).unwrap();

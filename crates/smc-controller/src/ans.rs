@@ -1,4 +1,4 @@
-//! The ANS controller: one control step in the normative order of controllers spec §1.7.
+//! The ANS controller: one control step in the order of `docs/controllers.md#the-law-step-by-step`.
 
 use crate::gains::{GainFormula, N2_COEFFICIENT_PROOF, StGains, n1, n2, st_gains};
 use crate::{AnsError, AnsParams};
@@ -37,7 +37,8 @@ pub enum RbfInputs {
     /// Per earth-frame DOF, the inputs (s_j, η̇_j): the sliding variable and the DOF's rate.
     SlidingRate,
     /// Per earth-frame DOF, the errors (e_j, ė_j): the paper's "e_i is the input vector" and
-    /// the controllers spec's §1.3 default. It cannot represent a state-dependent G.
+    /// the obvious reading (`docs/controllers.md#the-networks-inputs`). It cannot represent a
+    /// state-dependent G.
     Errors,
 }
 
@@ -386,7 +387,8 @@ impl Controller for AnsController {
             }
             if st.rbf {
                 // Ŵ̇ = −γ(σ_j h + σŴ) with σ_j = s_j, or (Jᵀs)_j for body-frame networks
-                // (then V = ½sᵀs + Σ W̃ᵀW̃/2γ gives V̇ = sᵀQ − …, controllers spec §1.4).
+                // (then V = ½sᵀs + Σ W̃ᵀW̃/2γ gives V̇ = sᵀQ − …,
+                // docs/controllers.md#weight-adaptation).
                 let drive = match st.rbf_inputs {
                     RbfInputs::BodyState => {
                         let sl = r.transpose() * Vec3::new(s[0], s[1], s[2]);

@@ -19,10 +19,11 @@ pub fn n1(s: f64) -> f64 {
     s.abs().sqrt() * sgn(s) + s
 }
 
-/// N₂(s) = ½ sgn(s) + κ |s|^½ sgn(s) + s, the paper's eq. (20) with the coefficient κ of the
-/// middle term as a parameter: the paper prints κ = 1/3, but its own eq. (45) and the
+/// N₂(s) = ½ sgn(s) + κ |s|^½ sgn(s) + s, paper eq. (20) with the coefficient κ of the
+/// middle term as a parameter: the paper prints κ = 1/3, but its own paper eq. (45) and the
 /// generalised super-twisting proof (Moreno & Osorio) need N₂ = N₁′(s)·N₁(s), which expands to
-/// κ = 3/2 (controllers spec §1.5, A3). [`N2_COEFFICIENT_PROOF`] is our default.
+/// κ = 3/2 (`docs/controllers.md#the-super-twisting-term`, resolution A3). [`N2_COEFFICIENT_PROOF`]
+/// is our default.
 #[inline(always)]
 pub fn n2(s: f64, kappa: f64) -> f64 {
     0.5 * sgn(s) + kappa * s.abs().sqrt() * sgn(s) + s
@@ -84,7 +85,7 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// T3 of the controllers spec: the check values of eqs. (17)–(18).
+    /// The check values of paper eqs. (17)–(18) (`docs/controllers.md#tests-that-pin-the-law`).
     #[test]
     fn gain_formulas_match_the_check_values() {
         let cases = [

@@ -1,6 +1,6 @@
 //! # smc-controller
 //!
-//! The adaptive neural sliding-mode (ANS) controller of Hasan & Abbas (the paper's eqs. 9–20),
+//! The adaptive neural sliding-mode (ANS) controller of Hasan & Abbas (paper eqs. (9)–(20)),
 //! in the coherent reading of `docs/controllers.md`:
 //!
 //! ```text
@@ -9,7 +9,7 @@
 //! Q_j = −k₁ⱼ N₁(s_j) + β_j,   β̇_j = −k₂ⱼ N₂(s_j)          (eqs. 13–14, 19–20)
 //! k₁ⱼ, k₂ⱼ from A_j, H_j, K_j, B_j                        (eqs. 17–18)
 //! τ = Jᵀ M_η (η̈_d + C ė − f̂ − Q) = M₀ J⁻¹ (η̈_d + C ė − f̂ − Q)   (eq. 10)
-//! Ŵ̇_j = −γ_j (s_j h + σ Ŵ_j), ‖Ŵ_j‖ ≤ W_max               (adaptation, controllers spec §1.4)
+//! Ŵ̇_j = −γ_j (s_j h + σ Ŵ_j), ‖Ŵ_j‖ ≤ W_max               (adaptation, docs/controllers.md)
 //! ```
 //!
 //! with direction-preserving saturation of τ and conditional integration (β and Ŵ frozen

@@ -1,7 +1,8 @@
 //! The tunable vector of the ANS controller: every parameter an optimiser may change, named,
 //! bounded, with defaults, and loadable from TOML under the same names.
 //!
-//! Per DOF j ∈ {x, y, z, phi, theta, psi} there are six parameters (controllers spec §1.8):
+//! Per DOF j ∈ {x, y, z, phi, theta, psi} there are six parameters
+//! (`docs/controllers.md#the-tunable-vector`):
 //! the sliding-surface slope c_j (eq. 9), the four constants A_j, H_j, K_j, B_j that build the
 //! super-twisting gains (eqs. 17–18), and the RBF learning rate γ_j (the paper leaves it
 //! unspecified). The vector is DOF-major: [c_x, a_x, h_x, k_x, b_x, gamma_x, c_y, …].
@@ -19,7 +20,7 @@ pub const PARAM_STEMS: [&str; PER_DOF] = ["c", "a", "h", "k", "b", "gamma"];
 
 pub use auv_core::{Encoding, ParamBound};
 
-/// Bounds of [c, A, H, K, B, γ] (controllers spec §1.8).
+/// Bounds of [c, A, H, K, B, γ] (`docs/controllers.md#the-tunable-vector`).
 pub const BOUNDS: [ParamBound; PER_DOF] = [
     ParamBound {
         lower: 0.2,
@@ -66,7 +67,7 @@ pub struct DofParams {
     pub k: f64,
     /// B_j of eqs. (17)–(18).
     pub b: f64,
-    /// RBF learning rate γ_j (controllers spec §1.4).
+    /// RBF learning rate γ_j (`docs/controllers.md#weight-adaptation`).
     pub gamma: f64,
 }
 

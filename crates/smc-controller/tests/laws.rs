@@ -1,5 +1,5 @@
-//! The control laws on scalar plants (controllers spec §1.12, T2) and the controller's
-//! saturation and anti-windup (T6).
+//! The control laws on scalar plants (the super-twisting test, T2) and the controller's
+//! saturation and anti-windup (T6): `docs/controllers.md#tests-that-pin-the-law`.
 
 use auv_core::{ControlInput, Controller, Eta, Measurement, Nu, Reference, ReferencePoint, Tau};
 use auv_dynamics::Remus;

@@ -136,7 +136,7 @@ impl MpcLoop {
         self.held
     }
 
-    /// The feedback correction of spec §3.2 at a control instant:
+    /// The feedback correction (`docs/baselines.md#1-qpso-mpc-what-it-is`) at a control instant:
     /// d̂ ← d̂ + α_d (ν_k − ν̂_{k|k−1}) / T_s (a non-finite result resets d̂ to 0).
     pub fn correct(&mut self, measured: &Measurement) {
         if !self.params.offset_free {

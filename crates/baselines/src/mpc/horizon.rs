@@ -1,5 +1,6 @@
 //! The finite-horizon problem solved at one control instant: the prediction model (nominal
-//! REMUS, quaternion form, RK4), the cost of controllers spec §3.2, and the seeds.
+//! REMUS, quaternion form, RK4), the cost of `docs/baselines.md#1-qpso-mpc-what-it-is`, and the
+//! seeds.
 //!
 //! A rollout allocates nothing: the state is a `Vec13`, the inputs are read from the
 //! decision slice, every intermediate is a nalgebra static type on the stack.
@@ -19,7 +20,8 @@ use auv_dynamics::{QuaternionForm, Remus, VehicleState};
 use metaheuristics::{Bounds, Problem};
 use nalgebra::{SVector, Vector4};
 
-/// The cost given to a candidate whose rollout is not finite (spec §3.2).
+/// The cost given to a candidate whose rollout is not finite
+/// (`docs/baselines.md#1-qpso-mpc-what-it-is`).
 pub const NONFINITE_COST: f64 = 1e12;
 
 /// Tracking residuals of one prediction stage: 6 scaled pose errors, 6 scaled rate errors.
@@ -213,8 +215,8 @@ impl<'a> HorizonProblem<'a> {
         j
     }
 
-    /// The cost J(z) of spec §3.2 (tracking over N_p stages plus the input terms), by one
-    /// nonlinear rollout; [`NONFINITE_COST`] when the rollout is not finite.
+    /// The cost J(z) of [`crate::mpc::QpsoMpcParams`] (tracking over N_p stages plus the input
+    /// terms), by one nonlinear rollout; [`NONFINITE_COST`] when the rollout is not finite.
     pub fn cost_of(&self, z: &[f64]) -> f64 {
         let mut j = self.input_cost(z);
         let mut x = self.x0;
@@ -263,7 +265,8 @@ impl<'a> HorizonProblem<'a> {
     /// horizon by τ = M₀ J⁻¹(η̈_d + K_d ė + K_p e − G(η, ν) − J d̂), K_p = ω², K_d = 2ω,
     /// evaluated at each block's predicted start state and held over the block, saturated
     /// direction-preservingly at τ_max. Block 0 is exactly the computed-torque law at the
-    /// measured state (spec §3.2's "PD correction" on the inverse dynamics).
+    /// measured state (the "PD correction" on the inverse dynamics of the plain seed,
+    /// `docs/baselines.md#1-qpso-mpc-what-it-is`).
     pub fn computed_torque_plan(&self, omega: f64) -> Vec<f64> {
         let (kp, kd) = (omega * omega, 2.0 * omega);
         let mut z = vec![0.0; self.dim()];

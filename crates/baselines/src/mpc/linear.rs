@@ -1,4 +1,4 @@
-//! The linearised-model MPC (controllers spec §3.2, variant 2) with clarabel as the QP
+//! The linearised-model MPC (`docs/baselines.md#2-the-linear-mpc-clarabel`) with clarabel as the QP
 //! solver: the cross-check of what QPSO reaches on the same horizon problem.
 //!
 //! At a control instant, from an initial plan z̄ (the better of the shifted previous optimum

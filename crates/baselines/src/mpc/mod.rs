@@ -1,4 +1,5 @@
-//! Model predictive control on the nominal nonlinear model (controllers spec §3.2):
+//! Model predictive control on the nominal nonlinear model
+//! (`docs/baselines.md#1-qpso-mpc-what-it-is`):
 //! QPSO-MPC (after Gan, Zhu & Ji 2018, reconstructed) and, as its cross-check, the
 //! linearised-model MPC whose QP clarabel solves.
 //!
@@ -8,7 +9,8 @@
 //!   the plant with nominal parameters; never the disturbed or perturbed plant) in the
 //!   quaternion form, integrated by RK4 at h = T_s / `substeps` with the input held over
 //!   each sample time. The MPC therefore knows the whole nominal model, while ANS knows only
-//!   M₀: an asymmetry in the MPC's favour that reports must state (spec §3.1).
+//!   M₀: an asymmetry in the MPC's favour that reports must state
+//!   (`docs/baselines.md#model-knowledge-and-fairness`).
 //! * **Receding optimisation**: at each control instant t the decision vector
 //!   z = [τ₀; …; τ_{N_c−1}] (absolute body forces, box |τ| ≤ τ_max, move blocking
 //!   τ_k = τ_{N_c−1} for k ≥ N_c) minimises the cost of [`QpsoMpcParams`] over N_p samples;
@@ -37,7 +39,8 @@
 //! run is bit-identical for a given seed, and `reset` restores everything (d̂, the hold,
 //! the previous optimum, the instant counter and with it the random stream).
 //!
-//! Design choices, references and measured figures: `docs/baselines-mpc.md`.
+//! Design choices, references and measured figures:
+//! `docs/baselines.md#qpso-mpc-and-the-clarabel-linear-mpc-baselinesmpc`.
 
 mod core;
 mod horizon;

@@ -1,5 +1,5 @@
 //! QPSO-MPC: the horizon problem solved by the metaheuristics crate's QPSO at every control
-//! instant (controllers spec §3.2).
+//! instant (`docs/baselines.md#1-qpso-mpc-what-it-is`).
 
 use super::QpsoMpcParams;
 use super::core::{MpcDiagnostics, MpcLoop};
@@ -23,7 +23,8 @@ pub struct Plan {
     pub rollouts: u64,
 }
 
-/// The swarm's initial positions (spec §3.2's warm start): the shifted previous optimum
+/// The swarm's initial positions (the warm start of `docs/baselines.md#1-qpso-mpc-what-it-is`): the
+/// shifted previous optimum
 /// (if `previous` is given and `warm_start` is on), the computed-torque plan (if `ct_seed`),
 /// then `perturb_fraction` of the remaining particles as Gaussian perturbations of those
 /// seeds (σ = `perturb_sigma`·τ_max, taking the seeds in turn) and the rest uniform in the
@@ -100,7 +101,7 @@ pub fn solve_qpso(
     })
 }
 
-/// QPSO-MPC (controllers spec §3.2; module docs of [`crate::mpc`]).
+/// QPSO-MPC (`docs/baselines.md#1-qpso-mpc-what-it-is`; module docs of [`crate::mpc`]).
 ///
 /// Re-plans every `sample_time` and holds its input between instants, while
 /// [`Controller::period`] reports the closed-loop step it was built for; outputs the
