@@ -1,4 +1,4 @@
-//! The closed loop of `experiments`: a full 20-s run of case 1 (eq. 59–61, 2000 steps at
+//! The closed loop of `experiments`: a full 20-s run of case 1 (paper eqs. (59)–(61), 2000 steps at
 //! 10 ms) with the computed-torque yardstick, disturbances off and on (`paper` preset, both
 //! sampling modes), and one controller step; the same for the ANS controller (the paper's
 //! law, crate `smc-controller`), which is what the optimisers will call millions of times.

@@ -470,7 +470,9 @@ fn valid_eq_tag(tail: &str) -> bool {
         }
         s[digits..].strip_prefix(')')
     }
-    let boundary = |rest: &str| !rest.starts_with(|c: char| c.is_alphanumeric() || c == '(');
+    let boundary = |rest: &str| {
+        !rest.starts_with(|c: char| c.is_alphanumeric() || matches!(c, '(' | '–' | '-'))
+    };
     if let Some(rest) = tail.strip_prefix(". ") {
         return number_in_parens(rest).is_some_and(boundary);
     }
@@ -1296,6 +1298,8 @@ mod tests {
             " (12)",
             "s. 11–12",
             "s. (11)-(12)",
+            ". (1)–(2)",
+            "s. (1)–(2)–(3)",
             ". (12a)",
             ". (12)(13)",
             "s. (11)",

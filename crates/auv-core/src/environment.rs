@@ -18,7 +18,7 @@ pub struct Environment {
     /// d_i of the paper's Section 2, U̇_s = M_s⁻¹ K_s + d_i, added after the mass matrix.
     pub acceleration: Nu,
     /// Ocean-current velocity in the NED frame (m/s). The model uses the relative velocity
-    /// ν_r = ν − ν_c in its hydrodynamic terms (the paper's eq. 3; Fossen 2011, §8.3).
+    /// ν_r = ν − ν_c in its hydrodynamic terms (paper eq. (3); Fossen 2011, §8.3).
     pub current: Vec3,
     /// Time derivative of the NED current velocity (m/s²), for the added-mass term M_A ν̇_c.
     pub current_rate: Vec3,

@@ -26,7 +26,7 @@ pub enum ControlInput {
     /// N_uuδr u_r² δr], with u_r the relative surge speed.
     Actuators(ActuatorCommand),
     /// A generalised body-frame force τ = [X, Y, Z, K, M, N] (the paper's control force of
-    /// eq. 1), saturated per axis at ±`tau_max`. It replaces fins and propeller entirely.
+    /// paper eq. (1)), saturated per axis at ±`tau_max`. It replaces fins and propeller entirely.
     Generalized(Tau),
 }
 

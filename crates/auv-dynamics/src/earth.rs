@@ -1,7 +1,7 @@
-//! The earth-fixed form of the model, the paper's eqs. (6)–(8).
+//! The earth-fixed form of the model, paper eqs. (6)–(8).
 //!
-//! With η̇ = J(η)ν and η̈ = J̇ν + Jν̇, eq. (1) M ν̇ + C(ν)ν + D(ν)ν + g(η) = τ becomes
-//! M_η η̈ + C_η η̇ + D_η η̇ + g_η = J⁻ᵀ τ (eq. 6) with
+//! With η̇ = J(η)ν and η̈ = J̇ν + Jν̇, paper eq. (1) M ν̇ + C(ν)ν + D(ν)ν + g(η) = τ becomes
+//! M_η η̈ + C_η η̇ + D_η η̇ + g_η = J⁻ᵀ τ (paper eq. (6)) with
 //! M_η = J⁻ᵀ M J⁻¹, C_η = J⁻ᵀ [C − M J⁻¹ J̇] J⁻¹, D_η = J⁻ᵀ D J⁻¹, g_η = J⁻ᵀ g.
 //!
 //! Prestero's coefficients lump added-mass Coriolis, Munk moments and lift into single
@@ -32,7 +32,7 @@ pub fn coriolis_from_mass(m: &Mat6, nu: &Nu) -> Mat6 {
     c
 }
 
-/// The body-frame matrices of eq. (1) at ν: (C(ν), D(ν)) with C = C_RB + C_A and D the
+/// The body-frame matrices of paper eq. (1) at ν: (C(ν), D(ν)) with C = C_RB + C_A and D the
 /// remaining hydrodynamic terms (see the module docs).
 pub fn body_matrices(model: &Remus, nu: &Nu) -> (Mat6, Mat6) {
     let c_rb = coriolis_from_mass(model.rigid_body_mass(), nu);
@@ -66,13 +66,13 @@ pub fn hydrodynamic_matrix(model: &Remus, nu: &Nu) -> Mat6 {
     h
 }
 
-/// Restoring vector g(η) of eq. (1) (left-hand side).
+/// Restoring vector g(η) of paper eq. (1) (left-hand side).
 pub fn restoring_vector(model: &Remus, eta: &Eta) -> Tau {
     let r = rotation_zyx(eta[3], eta[4], eta[5]);
     -model.restoring(&Vec3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)]))
 }
 
-/// The earth-fixed matrices of eq. (6) at (η, ν).
+/// The earth-fixed matrices of paper eq. (6) at (η, ν).
 #[derive(Debug, Clone, PartialEq)]
 pub struct EarthFixed {
     /// M_η(η) = J⁻ᵀ M J⁻¹.
@@ -90,7 +90,7 @@ pub struct EarthFixed {
 }
 
 impl EarthFixed {
-    /// Evaluates eq. (6)'s matrices. Singular at θ = ±90° (Assumption 1).
+    /// Evaluates paper eq. (6)'s matrices. Singular at θ = ±90° (Assumption 1).
     pub fn new(model: &Remus, eta: &Eta, nu: &Nu) -> Self {
         let j = j_matrix(eta);
         let j_inv = j_inverse(eta);
@@ -113,13 +113,13 @@ impl EarthFixed {
         self.j_inv.transpose() * tau
     }
 
-    /// R(ζ) = M_η⁻¹ J⁻ᵀ = J M⁻¹ of eq. (8).
+    /// R(ζ) = M_η⁻¹ J⁻ᵀ = J M⁻¹ of paper eq. (8).
     pub fn input_matrix(&self, model: &Remus) -> Mat6 {
         self.j * model.mass_matrix_inv()
     }
 }
 
-/// G(ζ) of eq. (8), η̈ = G(ζ) + R(ζ)τ + D(t), computed without forming M_η:
+/// G(ζ) of paper eq. (8), η̈ = G(ζ) + R(ζ)τ + D(t), computed without forming M_η:
 /// G = −M_η⁻¹(C_η + D_η)η̇ − M_η⁻¹ g_η = J̇ν + J M⁻¹(−C(ν)ν − D(ν)ν − g(η)).
 pub fn lumped_g(model: &Remus, eta: &Eta, nu: &Nu) -> Tau {
     let r = rotation_zyx(eta[3], eta[4], eta[5]);
@@ -128,7 +128,7 @@ pub fn lumped_g(model: &Remus, eta: &Eta, nu: &Nu) -> Tau {
     j_dot(eta, nu) * nu + j_matrix(eta) * (model.mass_matrix_inv() * free)
 }
 
-/// R(ζ) = J(η) M⁻¹ of eq. (8).
+/// R(ζ) = J(η) M⁻¹ of paper eq. (8).
 pub fn input_matrix(model: &Remus, eta: &Eta) -> Mat6 {
     j_matrix(eta) * model.mass_matrix_inv()
 }

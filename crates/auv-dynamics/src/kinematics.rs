@@ -1,7 +1,7 @@
 //! Kinematics: NED earth frame, body frame, ZYX Euler angles and unit quaternions.
 //!
 //! η = [x, y, z, φ, θ, ψ], ν = [u, v, w, p, q, r], η̇ = J(η) ν with J = diag(R(Θ), T(Θ))
-//! (Fossen 2011, eq. 2.40; the paper's J_η of eq. 6).
+//! (Fossen 2011, eq. 2.40; the paper's J_η of paper eq. (6)).
 
 use auv_core::{Eta, Mat3, Mat6, Nu, Vec3};
 use nalgebra::{Vector4, matrix};
@@ -68,7 +68,7 @@ fn rate_inv_sc(sphi: f64, cphi: f64, sth: f64, cth: f64) -> Mat3 {
     ]
 }
 
-/// The 6-DOF kinematic transformation J(η) = diag(R(Θ), T(Θ)) (the paper's J_η, eq. 6).
+/// The 6-DOF kinematic transformation J(η) = diag(R(Θ), T(Θ)) (the paper's J_η, paper eq. (6)).
 pub fn j_matrix(eta: &Eta) -> Mat6 {
     let mut j = Mat6::zeros();
     j.fixed_view_mut::<3, 3>(0, 0)
@@ -89,7 +89,7 @@ pub fn j_inverse(eta: &Eta) -> Mat6 {
 }
 
 /// J̇(η, ν) = dJ/dt along the motion: Ṙ = R S(ω) and Ṫ = ∂T/∂φ φ̇ + ∂T/∂θ θ̇
-/// (needed by C_η of eq. 6).
+/// (needed by C_η of paper eq. (6)).
 pub fn j_dot(eta: &Eta, nu: &Nu) -> Mat6 {
     let (phi, theta) = (eta[3], eta[4]);
     let omega = Vec3::new(nu[3], nu[4], nu[5]);
@@ -318,7 +318,7 @@ impl Attitude {
         Nu::new(l.x, l.y, l.z, w.x, w.y, w.z)
     }
 
-    /// ν split into its linear and angular parts, and η̇ = J(η)ν = [R v; T ω] (eq. 6's
+    /// ν split into its linear and angular parts, and η̇ = J(η)ν = [R v; T ω] (paper eq. (6)'s
     /// kinematics): what every controller's step computes first from the measured state.
     #[inline]
     pub fn earth_rates(&self, nu: &Nu) -> EarthRates {

@@ -2,7 +2,7 @@
 //!
 //! Prestero's six-degree-of-freedom model of the REMUS 100 AUV (T. Prestero, *Verification of
 //! a Six-Degree of Freedom Simulation Model for the REMUS Autonomous Underwater Vehicle*, MIT
-//! 2001), written in Fossen's notation (the paper's eq. 1 and Appendix A):
+//! 2001), written in Fossen's notation (paper eq. (1) and Appendix A):
 //!
 //! ```text
 //! M_s ν̇ = f_hs(η) + f_rb(ν) + f_hd(ν_r) + τ + τ_env + M_A ν̇_c        (body frame)
@@ -17,7 +17,7 @@
 //!   (ν, η), Euler-angle kinematics, the form of the paper and of most ports) and
 //!   [`QuaternionForm`] (13 states, attitude as a unit quaternion: no trigonometry and no
 //!   singularity in the integrator; the fast path);
-//! * [`earth`]: the earth-fixed form of eqs. (6)–(8): M_η, C_η, D_η, g_η, G(ζ), R(ζ);
+//! * [`earth`]: the earth-fixed form of paper eqs. (6)–(8): M_η, C_η, D_η, g_η, G(ζ), R(ζ);
 //! * [`sim`]: fixed-step open-loop runs.
 //!
 //! Sign conventions (Prestero): a positive rudder angle δr produces +Y at the tail and a

@@ -185,7 +185,7 @@ fn roll_offset_decays() {
     }
 }
 
-/// Eq. (6)–(8): the earth-fixed form reproduces the body-frame accelerations through J(η).
+/// Paper eqs. (6)–(8): the earth-fixed form reproduces the body-frame accelerations through J(η).
 #[test]
 fn earth_fixed_form_reproduces_body_dynamics() {
     let model = Remus::prestero();
@@ -226,7 +226,7 @@ fn earth_fixed_form_reproduces_body_dynamics() {
             "eq. (6) residual {:e}",
             (lhs - rhs).amax()
         );
-        // Eq. (8): η̈ = G(ζ) + R(ζ) F_η, with the efficient G equal to the explicit one.
+        // Paper eq. (8): η̈ = G(ζ) + R(ζ) F_η, with the efficient G equal to the explicit one.
         let g = lumped_g(&model, &eta, &nu);
         let r = input_matrix(&model, &eta);
         assert_relative_eq!(

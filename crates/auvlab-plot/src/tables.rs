@@ -1,5 +1,5 @@
 //! Tables 1 and 2 normalised for the report: ours beside the paper's, labelled, as CSV and
-//! Markdown (and HTML for the report), with eq. (64).
+//! Markdown (and HTML for the report), with paper eq. (64).
 
 use crate::PlotError;
 use crate::data::{Csv, StudyDir};
@@ -281,7 +281,7 @@ pub fn table2(s: &StudyDir) -> Result<Table, PlotError> {
     })
 }
 
-/// Eq. (64) from `table2/table2_stats.csv`: EP of the first controller over each other, ours
+/// Paper eq. (64) from `table2/table2_stats.csv`: EP of the first controller over each other, ours
 /// with its bootstrap interval, beside the paper's.
 pub fn table2_ep(s: &StudyDir) -> Result<Table, PlotError> {
     let csv = s.csv("table2_stats.csv")?;

@@ -205,7 +205,7 @@ fn tables_round_trip_and_hold_the_study_values() {
             t.rows.len() + 2
         );
     }
-    // Ours beside the paper's: the paper's eq. (64) values and Table 2 means are there.
+    // Ours beside the paper's: paper eq. (64) values and Table 2 means are there.
     let ep = table2_ep(&t2).unwrap();
     let col = ep
         .columns

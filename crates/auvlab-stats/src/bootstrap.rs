@@ -175,7 +175,7 @@ pub fn mean_difference(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// The enhancement percentage of `a` over `b`, `EP = (1 − mean(a)/mean(b)) × 100`: the
-/// paper's eq. 64, for costs where lower is better (positive: `a` improves on `b` by
+/// paper eq. (64), for costs where lower is better (positive: `a` improves on `b` by
 /// that many percent of `b`'s mean cost).
 ///
 /// Returns NaN if either slice is empty, and ±∞ or NaN if `mean(b) = 0`; costs are

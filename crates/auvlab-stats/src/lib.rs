@@ -9,7 +9,7 @@
 //!   [`studentized_range_quantile`]).
 //! * [`bootstrap_mean_ci`], [`bootstrap_ci`] and [`bootstrap_paired_ci`]: seeded,
 //!   portable percentile-bootstrap intervals, e.g. of [`enhancement_percent`] (the
-//!   paper's eq. 64) or [`mean_difference`].
+//!   paper eq. (64)) or [`mean_difference`].
 //!
 //! Every function validates its input and returns a [`StatsError`] that names the
 //! argument instead of panicking or returning NaN (the few that return a bare `f64` say

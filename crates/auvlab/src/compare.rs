@@ -1,4 +1,4 @@
-//! `auvlab compare`: the paper's controller comparison (Table 2, eq. 64) in its quick form —
+//! `auvlab compare`: the paper's controller comparison (Table 2, paper eq. (64)) in its quick form —
 //! ANSIGWO, ANFSGA, QPSO-MPC and ANFSMC with their embedded defaults on the paper's case 1
 //! under the `paper` disturbances, eight seeds. Prints our table with the paper's printed
 //! means beside it (labelled), and writes `DIR/compare.json` (settings, per-controller
@@ -17,11 +17,11 @@ use std::path::PathBuf;
 /// Arguments of `auvlab compare`.
 #[derive(Debug, clap::Args)]
 pub struct CompareArgs {
-    /// Controllers, comma-separated; the first is the one whose enhancement (eq. 64) over the
+    /// Controllers, comma-separated; the first is the one whose enhancement (paper eq. (64)) over the
     /// others is reported. Default: the paper's four.
     #[arg(long, value_name = "A,B,…", value_delimiter = ',')]
     pub controllers: Option<Vec<String>>,
-    /// Reference trajectory: paper (eq. 59-61), straight, spiral.
+    /// Reference trajectory: paper (paper eqs. (59)–(61)), straight, spiral.
     #[arg(long, value_name = "NAME", default_value = "paper")]
     pub trajectory: String,
     /// Disturbance preset (none, calm, paper, rough).

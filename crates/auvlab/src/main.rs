@@ -39,13 +39,13 @@ struct Cli {
 enum Command {
     /// Run the vehicle model open loop from a scenario file (or the embedded default).
     Simulate(simulate::SimulateArgs),
-    /// Track a reference trajectory in closed loop and report the paper's cost (eq. 58).
+    /// Track a reference trajectory in closed loop and report the paper's cost (paper eq. (58)).
     Track(track::TrackArgs),
     /// Run a metaheuristic on a benchmark function, several seeded runs, and summarise.
     Optimize(optimize::OptimizeArgs),
-    /// Tune a controller's parameters by a metaheuristic on the closed-loop cost (eq. 58).
+    /// Tune a controller's parameters by a metaheuristic on the closed-loop cost (paper eq. (58)).
     Tune(tune::TuneArgs),
-    /// Compare controllers over several seeds: the paper's Table 2 and eq. (64), quick form.
+    /// Compare controllers over several seeds: the paper's Table 2 and paper eq. (64), quick form.
     Compare(compare::CompareArgs),
     /// Run one of the paper's studies (population, convergence, tracking, table2) or ours
     /// (sensitivity, robustness, tuning-variance): resumable, shardable, with statistics.

@@ -32,7 +32,7 @@ const QUICK_ITERS: usize = 20;
 #[derive(Debug, clap::Args)]
 pub struct StudyArgs {
     /// The study: population (Fig. 3), convergence (Table 1, Fig. 4), tracking (Figs. 5-8),
-    /// table2 (Table 2, Fig. 9, eq. 64), sensitivity (one protocol choice at a time),
+    /// table2 (Table 2, Fig. 9, paper eq. (64)), sensitivity (one protocol choice at a time),
     /// robustness (current, wave and model-error sweeps), tuning-variance (the shipped
     /// defaults' tuning repeated with K optimiser seeds).
     #[arg(value_name = "NAME")]

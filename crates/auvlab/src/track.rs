@@ -1,7 +1,7 @@
 //! `auvlab track`: a controller tracking one of the paper's references in closed loop.
 //!
 //! Writes `DIR/trajectory.csv` (one row per step: t, η_d, η, ν, τ, saturated) and
-//! `DIR/summary.json` (provenance, settings and every metric: the cost of eq. 58, ISE, IAE,
+//! `DIR/summary.json` (provenance, settings and every metric: the cost of paper eq. (58), ISE, IAE,
 //! Mp, effort, chattering, RMS and peak errors after 5 s — `null` when the run has no
 //! sample after 5 s —, saturation fraction, divergence) as a set (both new or both as they
 //! were), and prints a short summary. The trajectory streams to disk as the loop runs, so a
@@ -44,7 +44,7 @@ pub struct TrackArgs {
     /// torque, the yardstick).
     #[arg(long, value_name = "NAME")]
     pub controller: String,
-    /// Reference trajectory: paper (eq. 59-61), straight (Fig. 7), spiral (eq. 62-63).
+    /// Reference trajectory: paper (paper eqs. (59)–(61)), straight (Fig. 7), spiral (paper eqs. (62)–(63)).
     #[arg(long, value_name = "NAME")]
     pub trajectory: String,
     /// Disturbance preset (none, calm, paper, rough). Without it no disturbance acts and the
@@ -97,7 +97,7 @@ pub struct LoopArgs {
     /// X_d(0)) or on-reference (eta(0) = eta_d(0), nu(0) = J^-1 eta_d'(0)).
     #[arg(long, value_name = "MODE", default_value = "origin", value_parser = start_parser())]
     pub start: StartMode,
-    /// Overshoot Mp in the cost (eq. 58): offset (relative to the initial offset), literal (the
+    /// Overshoot Mp in the cost (paper eq. (58)): offset (relative to the initial offset), literal (the
     /// paper's printed (zeta_d - zeta)/zeta x 100 %), textbook (step-response overshoot).
     #[arg(long, value_name = "MODE", default_value = "offset", value_parser = mp_parser())]
     pub mp: MpMode,

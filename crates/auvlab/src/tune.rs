@@ -1,5 +1,5 @@
 //! `auvlab tune`: tunes a controller's parameter vector by a metaheuristic on the closed-loop
-//! cost of eq. (58) (`experiments::tuning`), with an indicatif progress bar, resumable
+//! cost of paper eq. (58) (`experiments::tuning`), with an indicatif progress bar, resumable
 //! checkpoints, and an output file that `auvlab track --params` reads.
 //!
 //! The output is checked for writing and locked (`.FILE.toml.lock` beside it: a second
@@ -49,12 +49,12 @@ pub struct TuneArgs {
     #[arg(long, value_name = "N", conflicts_with = "case_seeds")]
     pub case_seed: Option<u64>,
     /// Tune on several cases that differ only in their seed (a range FIRST..=LAST or a
-    /// comma-separated list): the cost is the mean of eq. (58) over them, so the optimiser
+    /// comma-separated list): the cost is the mean of paper eq. (58) over them, so the optimiser
     /// cannot fit one disturbance realisation. `cost` is then that mean and `[tuning]` lists
     /// each seed's cost, which `track --params --seed N` reproduces.
     #[arg(long, value_name = "A..=B")]
     pub case_seeds: Option<String>,
-    /// Reference trajectory: paper (eq. 59-61), straight, spiral.
+    /// Reference trajectory: paper (paper eqs. (59)–(61)), straight, spiral.
     #[arg(long, value_name = "NAME", default_value = "paper")]
     pub trajectory: String,
     /// Disturbance preset (none, calm, paper, rough). Without it no disturbance acts.

@@ -80,7 +80,7 @@ fn writes_the_trajectory_and_the_summary() {
     assert_eq!(j["step"], 0.01);
     assert_eq!(j["duration"], 6.0);
     assert_eq!(j["tau_max"][1], 8000.0);
-    // Cost is eq. (58) of the per-DOF terms.
+    // Cost is paper eq. (58) of the per-DOF terms.
     let sum: f64 = (0..6)
         .map(|k| {
             j["ise_dof"][k].as_f64().unwrap()

@@ -2,7 +2,7 @@
 //! `docs/baselines.md#model-knowledge-and-fairness` and
 //! `docs/controllers.md#the-law-step-by-step` (saturation, conditional integration, reset, no NaN),
 //! and a short local closed loop
-//! (RK4 on the quaternion form, 10-ms zero-order hold, the paper's case eqs. 59–61) that
+//! (RK4 on the quaternion form, 10-ms zero-order hold, the paper's case 1, paper eqs. (59)–(61)) that
 //! checks convergence without the `experiments` crate (which depends on this one).
 
 #![allow(clippy::needless_range_loop)]

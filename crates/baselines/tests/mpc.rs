@@ -1,6 +1,6 @@
 //! QPSO-MPC and the clarabel linear MPC: settings, determinism, hold, warm start, and the
 //! QPSO-vs-QP gap, on a tiny local closed loop (nominal plant, QuaternionForm + RK4 at
-//! 0.01 s, zero-order hold) with a local copy of the paper's case 1 (eqs. 59–61).
+//! 0.01 s, zero-order hold) with a local copy of the paper's case 1 (paper eqs. (59)–(61)).
 
 use auv_core::{
     ControlInput, Controller, Eta, Measurement, Nu, Reference, ReferencePoint, Rk4, Tau,

@@ -2,12 +2,12 @@
 //!
 //! Seeded, reproducible environmental disturbances and model uncertainty for the auvlab
 //! REMUS model, plugged in through [`auv_core::Disturbance`] so the model never knows which
-//! disturbances act (the paper's eq. 2: D = D_oc + D_wa, plus the d_i of its Section 2):
+//! disturbances act (paper eq. (2): D = D_oc + D_wa, plus the d_i of its Section 2):
 //!
 //! * [`current`]: ocean current, constant or with speed and direction as bounded first-order
 //!   Gauss–Markov processes in NED (Fossen 2011, §8.3); the model uses ν_r = ν − ν_c
-//!   (the paper's eq. 3 as the relative-velocity model);
-//! * [`waves`]: the first-order wave loads of eq. (4)–(5) from a Pierson–Moskowitz or
+//!   (paper eq. (3) as the relative-velocity model);
+//! * [`waves`]: the first-order wave loads of paper eqs. (4)–(5) from a Pierson–Moskowitz or
 //!   JONSWAP spectrum (Fossen 2011, §8.2.1), deep-water dispersion, position-based
 //!   (encounter) phase, optional depth attenuation;
 //! * [`uncertainty`]: a parametric perturbation of the plant's mass and damping coefficients

@@ -168,7 +168,7 @@ pub struct Realisation {
 /// `docs/disturbances.md#ocean-current`): the difference
 /// between the hydrodynamic forces at the relative velocity ν_r = ν − ν_c plus the
 /// added-mass term M_A ν̇_c, and the hydrodynamic forces at ν, i.e. what the current adds to
-/// the right-hand side of M_s ν̇ = ΣF. The paper's eq. (3) written this way is not circular.
+/// the right-hand side of M_s ν̇ = ΣF. Paper eq. (3) written this way is not circular.
 /// (The change of fin lift with u_r is not included.)
 pub fn equivalent_current_force(
     model: &Remus,

@@ -21,7 +21,7 @@
 //! ```text
 //! X_w = ρ g B L T cos χ_e Σ σ_i,     Y_w = −ρ g B L T sin χ_e Σ σ_i,     Z_w = K_w = M_w = 0,
 //! N_w = (1/24) ρ g B L (L² − B²) sin 2χ_e Σ σ_i²                     (as printed: squares)
-//! σ_i = A_i k_i sin ϑ_i  [· e^{−k_i z} with depth attenuation]      (the paper's eq. 5)
+//! σ_i = A_i k_i sin ϑ_i  [· e^{−k_i z} with depth attenuation]      (paper eq. (5))
 //! ```
 //!
 //! χ_e = β_w − ψ is the encounter angle (β_w the direction the waves travel toward, ψ the
@@ -120,7 +120,7 @@ pub struct WaveSpec {
     pub encounter_speed: f64,
     /// ψ₀ of [`WavePhase::Encounter`] (rad).
     pub encounter_heading: f64,
-    /// Gain on the loads (≥ 0; 1 = eq. 4 as is), for robustness sweeps.
+    /// Gain on the loads (≥ 0; 1 = paper eq. (4) as is), for robustness sweeps.
     pub gain: f64,
 }
 
@@ -299,7 +299,7 @@ impl Lane {
     }
 }
 
-/// A realised wave field and its load model (eq. 4–5), a function of (t, position, heading).
+/// A realised wave field and its load model (paper eqs. (4)–(5)), a function of (t, position, heading).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Waves {
     components: usize,
@@ -358,7 +358,7 @@ impl Waves {
     }
 
     /// Surface elevation ζ(t, x, y) = Σ A_i cos(ω_i t − k_i ξ + φ_i), ξ = x cos β_w + y sin β_w
-    /// (m, positive up), the field whose slopes drive eq. (5).
+    /// (m, positive up), the field whose slopes drive paper eq. (5).
     pub fn elevation(&self, t: f64, x: f64, y: f64) -> f64 {
         let xi = x * self.cos_dir + y * self.sin_dir;
         (0..self.components)
@@ -366,7 +366,7 @@ impl Waves {
             .sum()
     }
 
-    /// The sums Σσ_i and Σσ_i² of eq. (4) at time t for a body at NED (x, y, depth z).
+    /// The sums Σσ_i and Σσ_i² of paper eq. (4) at time t for a body at NED (x, y, depth z).
     #[inline(always)]
     fn slope_sums(&self, t: f64, x: f64, y: f64, z: f64) -> (f64, f64) {
         let xi = x * self.cos_dir + y * self.sin_dir;
@@ -404,7 +404,7 @@ impl Waves {
     }
 
     /// [`Waves::slope_sums`] with `f64::sin`/`f64::exp`, for phases beyond the fast kernel's
-    /// range (or NaN input): the straightforward evaluation of eq. (5).
+    /// range (or NaN input): the straightforward evaluation of paper eq. (5).
     #[cold]
     #[inline(never)]
     fn slope_sums_std(&self, t: f64, xi: f64, z: f64) -> (f64, f64) {
@@ -423,13 +423,13 @@ impl Waves {
         (s1, s2)
     }
 
-    /// Wave slope Σσ_i (rad) felt by the vehicle (eq. 5, with attenuation if enabled).
+    /// Wave slope Σσ_i (rad) felt by the vehicle (paper eq. (5), with attenuation if enabled).
     pub fn slope(&self, t: f64, vehicle: &VehicleSnapshot) -> f64 {
         let p = &vehicle.position;
         self.slope_sums(t, p.x, p.y, p.z).0
     }
 
-    /// The body-frame load [X_w, Y_w, 0, 0, 0, N_w] of eq. (4).
+    /// The body-frame load [X_w, Y_w, 0, 0, 0, N_w] of paper eq. (4).
     #[inline(always)]
     pub fn force(&self, t: f64, vehicle: &VehicleSnapshot) -> Tau {
         let p = &vehicle.position;

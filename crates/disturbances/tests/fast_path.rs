@@ -25,7 +25,7 @@ fn realise(preset: Preset, seed: u64, atten: bool, m: usize) -> (DisturbanceSpec
     (spec, run)
 }
 
-/// Reference X, Y, N of eq. (4)–(5) with `f64::sin`/`exp`, and their scales.
+/// Reference X, Y, N of paper eqs. (4)–(5) with `f64::sin`/`exp`, and their scales.
 fn reference_force(
     spec: &DisturbanceSpec,
     run: &Realisation,

@@ -1,4 +1,4 @@
-//! Wave spectrum sampling and the eq. (4)–(5) loads.
+//! Wave spectrum sampling and the paper eqs. (4)–(5) loads.
 
 mod common;
 use auv_core::Disturbance;
@@ -140,7 +140,7 @@ fn sampled_components_peak_at_tp_with_deep_water_dispersion() {
     }
 }
 
-/// Reference implementation of eq. (4)–(5) with `f64::sin`/`exp`.
+/// Reference implementation of paper eqs. (4)–(5) with `f64::sin`/`exp`.
 fn reference_force(w: &WaveSpec, waves: &Waves, t: f64, pos: [f64; 3], psi: f64) -> [f64; 3] {
     let (sb, cb) = w.direction.sin_cos();
     let xi = pos[0] * cb + pos[1] * sb;

@@ -4,7 +4,7 @@
 //! `cargo run --release -p experiments --example ablation [seeds]`
 //!
 //! Prints, per variant, the mean and standard deviation over seeds 1..=N of the cost of
-//! eq. (58), the peak position and attitude errors after 5 s, and the chattering.
+//! paper eq. (58), the peak position and attitude errors after 5 s, and the chattering.
 
 use auv_dynamics::Remus;
 use disturbances::{DisturbanceConfig, Preset};

@@ -14,7 +14,7 @@
 //!
 //! A stopped run (`docs/experiments.md#failure-envelope-and-penalty`) returns the finite penalty
 //! J_fail = 1e5·(1 + (T − t_fail)/T) as its cost, `diverged = true` and the reason; the
-//! metrics of the samples taken so far are kept (`tracking_cost` is eq. 58 over them).
+//! metrics of the samples taken so far are kept (`tracking_cost` is paper eq. (58) over them).
 //! An optimiser never sees NaN.
 
 use crate::ExperimentError;
@@ -246,11 +246,11 @@ impl TraceRecorder {
 /// The outcome of one run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunResult {
-    /// The metrics; `metrics.cost` is eq. (58) for a complete run and J_fail for a run that
+    /// The metrics; `metrics.cost` is paper eq. (58) for a complete run and J_fail for a run that
     /// stopped early.
     #[serde(flatten)]
     pub metrics: Metrics,
-    /// Eq. (58) over the samples taken (equal to `metrics.cost` for a complete run).
+    /// Paper eq. (58) over the samples taken (equal to `metrics.cost` for a complete run).
     pub tracking_cost: f64,
     /// `true` when the run left the envelope (`docs/experiments.md#failure-envelope-and-penalty`).
     pub diverged: bool,
@@ -265,7 +265,7 @@ pub struct RunResult {
 }
 
 impl RunResult {
-    /// The cost an optimiser sees: eq. (58), or J_fail.
+    /// The cost an optimiser sees: paper eq. (58), or J_fail.
     pub fn cost(&self) -> f64 {
         self.metrics.cost
     }
@@ -339,7 +339,7 @@ where
 /// Where a bound-aware run may stop (bound-aware evaluation, `docs/experiments.md`).
 ///
 /// The objective of a tuning candidate is (Σ_{i<k} J_i + J_k + Σ_{i>k} J_i) / `divisor`, the
-/// mean over cases of eq. (58) or J_fail; run k is the one in progress, `prefix` the sum of
+/// mean over cases of paper eq. (58) or J_fail; run k is the one in progress, `prefix` the sum of
 /// the costs of the runs before it (in the order the mean adds them). At a sample where the
 /// accumulator's lower bound of the tracking cost is p
 /// ([`MetricsAccumulator::cost_lower_bound`]), the objective is at least

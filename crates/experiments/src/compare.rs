@@ -1,4 +1,4 @@
-//! The paper's controller comparison in its quick form (Table 2 and eq. 64), `auvlab
+//! The paper's controller comparison in its quick form (Table 2 and paper eq. (64)), `auvlab
 //! compare`: the [`Table2Study`]'s runs evaluated in memory (no study folder) and its
 //! statistics, plus the per-controller summary that `compare.json` has always carried.
 //!
@@ -39,7 +39,7 @@ pub struct ControllerSummary {
     pub median: f64,
     /// Diverged runs.
     pub diverged: usize,
-    /// EP of eq. (64) of the first controller over this one (%), from our means.
+    /// EP of paper eq. (64) of the first controller over this one (%), from our means.
     pub enhancement_percent: f64,
     /// Samples on which the first controller's cost is lower (paired by seed).
     pub first_wins: usize,

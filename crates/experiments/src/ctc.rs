@@ -1,6 +1,6 @@
 //! The yardstick: exact-model computed torque in the earth frame.
 //!
-//! With the earth-fixed form of eq. (8), η̈ = G(ζ) + R(ζ)τ, R = J M⁻¹, the law
+//! With the earth-fixed form of paper eq. (8), η̈ = G(ζ) + R(ζ)τ, R = J M⁻¹, the law
 //!
 //! ```text
 //! τ = M J⁻¹ (η̈_d + K_d ė + K_p e − G(ζ)),   e = η_d − η (angles wrapped),  ė = η̇_d − J(η)ν
@@ -138,7 +138,7 @@ impl ComputedTorque {
 
 /// The inverse dynamics of a reference point on `model`: the body force that makes the
 /// vehicle follow the reference exactly, τ_ff = M J⁻¹(η̈_d − G(η_d, ν_d)) with
-/// ν_d = J⁻¹(η_d) η̇_d (eq. 8 solved for τ; no disturbance, no feedback).
+/// ν_d = J⁻¹(η_d) η̇_d (paper eq. (8) solved for τ; no disturbance, no feedback).
 pub fn inverse_dynamics(model: &Remus, t: f64, reference: &dyn Reference) -> Tau {
     let p = reference.at(t);
     let on = Measurement {

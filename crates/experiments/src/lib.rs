@@ -1,9 +1,9 @@
 //! # experiments
 //!
-//! Closed loops, reference trajectories and the paper's cost (eq. 58) for auvlab:
+//! Closed loops, reference trajectories and the paper's cost (paper eq. (58)) for auvlab:
 //!
-//! * [`reference`]: the paper's references with analytic derivatives: case 1 (eq. 59–61),
-//!   the straight line of Fig. 7, the second path (eq. 62–63), by name ([`Trajectory`]);
+//! * [`reference`]: the paper's references with analytic derivatives: case 1 (paper eqs. (59)–(61)),
+//!   the straight line of Fig. 7, the second path (paper eqs. (62)–(63)), by name ([`Trajectory`]);
 //! * [`metrics`]: ISE, IAE, robust Mp, the cost J of paper eq. (58) made well-defined, and
 //!   the effort, chattering and tracking metrics
 //!   (`docs/experiments.md#metrics-experimentsmetrics`), accumulated online;
@@ -18,7 +18,7 @@
 //!   protocol), the one path through which `track` and `tune` evaluate a controller;
 //! * [`tuning`]: closed-loop tuning, a controller's tunable vector as an optimiser's problem
 //!   (ANSIGWO = ANS tuned by IGWO, ANFSGA = ANFS tuned by GA);
-//! * [`compare`]: the paper's controller comparison (Table 2, eq. 64) in its quick form;
+//! * [`compare`]: the paper's controller comparison (Table 2, paper eq. (64)) in its quick form;
 //! * [`replay`]: a recorded force sequence played back open loop ([`Replay`]);
 //! * [`spec`]: a case as data ([`CaseSpec`]), what studies record and rebuild;
 //! * [`study`]: the paper's Section 4 as resumable, shardable studies (population,

@@ -7,7 +7,7 @@
 //! ```text
 //! ISE_j = Σ_k h (e²_j,k + e²_j,k+1)/2          IAE_j = Σ_k h (|e_j,k| + |e_j,k+1|)/2   (trapezoid)
 //! Mp_j  = 0 if |e_j,0| < 1e-3, else 100 · max(0, max_k(−sgn(e_j,0) e_j,k)) / |e_j,0|   [%]
-//! J     = Σ_j (ISE_j + IAE_j + Mp_j/4)                                               (eq. 58)
+//! J     = Σ_j (ISE_j + IAE_j + Mp_j/4)                                               (paper eq. (58))
 //! ```
 //!
 //! Mp_j above is the default [`MpMode::Offset`]; [`MpMode::Literal`] (the paper's printed
@@ -49,7 +49,7 @@ pub const MP_LITERAL_MIN_OUTPUT: f64 = 0.1;
 /// The metrics of one run (per DOF in the order x, y, z, φ, θ, ψ; forces X, Y, Z, K, M, N).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
-    /// J of eq. (58): Σ_j (ISE_j + IAE_j + Mp_j/4), Mp of the chosen [`MpMode`].
+    /// J of paper eq. (58): Σ_j (ISE_j + IAE_j + Mp_j/4), Mp of the chosen [`MpMode`].
     pub cost: f64,
     /// The part of J before the settling time: ISE + IAE of the trapezoid intervals that
     /// start before it, plus Σ_j Mp_j/4.
@@ -315,14 +315,14 @@ impl MetricsAccumulator {
         })
     }
 
-    /// J of eq. (58) from its terms, the one expression [`MetricsAccumulator::finish`] and
+    /// J of paper eq. (58) from its terms, the one expression [`MetricsAccumulator::finish`] and
     /// [`MetricsAccumulator::cost_lower_bound`] share.
     #[inline]
     fn cost_of(ise: &[f64; 6], iae: &[f64; 6], mp: &[f64; 6]) -> f64 {
         (0..6).map(|j| ise[j] + iae[j] + mp[j] / 4.0).sum()
     }
 
-    /// A lower bound of the cost J (eq. 58) that the run will have when it completes,
+    /// A lower bound of the cost J (paper eq. (58)) that the run will have when it completes,
     /// whatever samples are pushed after these: J of the samples so far.
     ///
     /// Why it is one, in floating point: every ISE_j and IAE_j only grows (each trapezoid

@@ -36,7 +36,7 @@ pub enum StartMode {
     OnReference,
 }
 
-/// Which overshoot Mp enters the cost J of eq. (58) (all three are always reported).
+/// Which overshoot Mp enters the cost J of paper eq. (58) (all three are always reported).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MpMode {

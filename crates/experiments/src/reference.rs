@@ -2,7 +2,7 @@
 //! (`docs/experiments.md#references-experimentsreference`).
 //!
 //! Every reference returns (η_d, η̇_d, η̈_d) in closed form; nothing is finite-differenced.
-//! Steps (the depth step of eq. 61 and the attitude set-points) go through a
+//! Steps (the depth step of paper eq. (61) and the attitude set-points) go through a
 //! [`Prefilter`]: a critically damped second-order filter evaluated analytically, so that
 //! η̇_d and η̈_d exist. All formulas hold for every t ≥ 0: past [`Reference::duration`] a
 //! reference simply continues (the figure-eight and the spiral keep going, the line keeps
@@ -25,7 +25,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4, PI, TAU};
 /// ([`crate::DEFAULT_TAU_MAX`], whose margin is measured with these references).
 pub const DEFAULT_PREFILTER_TAU: f64 = 0.5;
 
-/// Duration (s) of the paper's case 1 (eq. 59–61) and of the straight line.
+/// Duration (s) of the paper's case 1 (paper eqs. (59)–(61)) and of the straight line.
 pub const CASE1_DURATION: f64 = 20.0;
 
 /// Names accepted by [`Trajectory::by_name`].
@@ -115,15 +115,15 @@ pub struct PaperCase1 {
 }
 
 impl PaperCase1 {
-    /// Amplitude of X_d (m), eq. (59).
+    /// Amplitude of X_d (m), paper eq. (59).
     pub const X_AMPLITUDE: f64 = 4.0;
-    /// Angular frequency of X_d (rad/s), eq. (59): π/10.
+    /// Angular frequency of X_d (rad/s), paper eq. (59): π/10.
     pub const X_OMEGA: f64 = PI / 10.0;
-    /// Amplitude of Y_d (m), eq. (60).
+    /// Amplitude of Y_d (m), paper eq. (60).
     pub const Y_AMPLITUDE: f64 = 3.0;
-    /// Angular frequency of Y_d (rad/s), eq. (60): π/5.
+    /// Angular frequency of Y_d (rad/s), paper eq. (60): π/5.
     pub const Y_OMEGA: f64 = PI / 5.0;
-    /// The depth step (m, z down), eq. (61).
+    /// The depth step (m, z down), paper eq. (61).
     pub const DEPTH: f64 = 1.0;
     /// The attitude set-points (φ, θ, ψ) = (π/3, π/4, π/3.5) rad.
     pub const ATTITUDE: [f64; 3] = [FRAC_PI_3, FRAC_PI_4, PI / 3.5];
@@ -248,15 +248,15 @@ pub struct Spiral {
 }
 
 impl Spiral {
-    /// Scale of eq. (62): 0.05.
+    /// Scale of paper eq. (62): 0.05.
     pub const SCALE: f64 = 0.05;
-    /// Mean radius term of eq. (62): 100 (× SCALE = 5 m).
+    /// Mean radius term of paper eq. (62): 100 (× SCALE = 5 m).
     pub const MEAN: f64 = 100.0;
-    /// Wobble term of eq. (62): 10 (× SCALE = 0.5 m).
+    /// Wobble term of paper eq. (62): 10 (× SCALE = 0.5 m).
     pub const WOBBLE: f64 = 10.0;
-    /// Wobble frequency of eq. (62): 36/50 rad/s.
+    /// Wobble frequency of paper eq. (62): 36/50 rad/s.
     pub const WOBBLE_OMEGA: f64 = 36.0 / 50.0;
-    /// Angular rate around the centre, eq. (62)–(63): 6/50 rad/s.
+    /// Angular rate around the centre, paper eqs. (62)–(63): 6/50 rad/s.
     pub const OMEGA: f64 = 6.0 / 50.0;
 
     /// r and its first three derivatives.
@@ -346,12 +346,12 @@ fn zero_point() -> ReferencePoint {
 /// One of the three references, chosen by name.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Trajectory {
-    /// Case 1, eqs. (59)–(61).
+    /// Case 1, paper eqs. (59)–(61).
     Paper(PaperCase1),
     /// The straight line of Fig. 7 (not specified by the paper;
     /// `docs/experiments.md#references-experimentsreference`).
     Straight(StraightLine),
-    /// The second path, eqs. (62)–(63).
+    /// The second path, paper eqs. (62)–(63).
     Spiral(Spiral),
 }
 

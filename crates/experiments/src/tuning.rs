@@ -1,7 +1,7 @@
 //! Closed-loop tuning: where the optimisers meet the controllers.
 //!
 //! A controller's tunable vector ([`TunableSpace`]: names, bounds, encodings) becomes a
-//! box-bounded [`Problem`] whose cost is the closed-loop cost of eq. (58) of one [`Case`]
+//! box-bounded [`Problem`] whose cost is the closed-loop cost of paper eq. (58) of one [`Case`]
 //! (trajectory, disturbance preset, seed) — or the mean over several cases that differ only
 //! in their seed, which keeps an optimiser from fitting one disturbance realisation
 //! (`docs/experiments.md` shows what single-seed tuning did to ANFSGA). A diverged run costs
@@ -32,7 +32,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub const REJECTED_COST: f64 = 2.0 * FAIL_COST_SCALE;
 
 /// A controller's tunable vector on one or more cases, as an optimiser's problem: the cost
-/// is the mean over the cases of eq. (58) (or the failure penalty).
+/// is the mean over the cases of paper eq. (58) (or the failure penalty).
 ///
 /// It evaluates with a bound ([`Problem::cost_bounded`]): the cases are run one after the
 /// other, each stopping as soon as the mean's lower bound reaches the bound

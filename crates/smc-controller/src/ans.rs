@@ -13,10 +13,10 @@ use rbf_network::{AdaptationLaw, Grid2Network};
 /// Gaussian nodes per network input: each network is a `RBF_NODES` × `RBF_NODES` grid.
 pub const RBF_NODES: usize = 5;
 
-/// The robust term Q of eq. (13).
+/// The robust term Q of paper eq. (13).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RobustTerm {
-    /// The paper's super-twisting-like term Q = −k₁N₁(s) + β, β̇ = −k₂N₂(s) (eqs. 13–14).
+    /// The paper's super-twisting-like term Q = −k₁N₁(s) + β, β̇ = −k₂N₂(s) (paper eqs. (13)–(14)).
     SuperTwisting,
     /// A plain boundary-layer SMC for ablation: Q = −k₁ (sat(s/φ) + s), no integral state.
     BoundaryLayer {
@@ -28,7 +28,7 @@ pub enum RobustTerm {
 /// What the RBF networks see, and what they estimate (docs/controllers.md, "network inputs").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RbfInputs {
-    /// Default. The lumped term of eq. (8) is G(ζ) = J̇ν + J(η) a(ν, Θ) (+ disturbance), where
+    /// Default. The lumped term of paper eq. (8) is G(ζ) = J̇ν + J(η) a(ν, Θ) (+ disturbance), where
     /// J̇ν is pure kinematics and a is the body-frame acceleration of every non-control force.
     /// Six networks estimate â_j, each from the two body states that dominate it in
     /// Prestero's sums: u̇ ← (u, w), v̇ ← (v, u), ẇ ← (w, u), ṗ ← (φ, p), q̇ ← (θ, q),
@@ -82,7 +82,7 @@ pub struct AnsSettings {
     pub w_max: f64,
     /// κ in N₂ (1.5 makes N₂ = N₁′N₁; the paper prints 1/3).
     pub n2_coefficient: f64,
-    /// Form of eq. (17).
+    /// Form of paper eq. (17).
     pub gain_formula: GainFormula,
     /// The robust term.
     pub robust: RobustTerm,
@@ -263,7 +263,7 @@ impl AnsController {
         &self.settings
     }
 
-    /// The super-twisting gains k₁, k₂ per DOF (eqs. 17–18).
+    /// The super-twisting gains k₁, k₂ per DOF (paper eqs. (17)–(18)).
     pub fn gains(&self) -> &[StGains; 6] {
         &self.gains
     }
@@ -306,7 +306,7 @@ impl Controller for AnsController {
         let (r, tm) = (&att.r, &att.t);
         let rates = att.earth_rates(&m.nu);
         let (body_v, body_w, ang, eta_dot) = (rates.v, rates.w, rates.ang, rates.eta_dot);
-        // 2.–3. Reference, errors and sliding variables (eq. 9).
+        // 2.–3. Reference, errors and sliding variables (paper eq. (9)).
         let rp = reference.at(t);
         let e = tracking_error_fast(&rp.eta, &m.eta);
         let e_dot = rp.eta_dot - eta_dot;
@@ -314,7 +314,7 @@ impl Controller for AnsController {
         for j in 0..6 {
             s[j] = e_dot[j] + self.params.dof[j].c * e[j];
         }
-        // 4. RBF estimate of the lumped term (eqs. 11–12).
+        // 4. RBF estimate of the lumped term (paper eqs. (11)–(12)).
         let mut f_hat = [0.0; 6];
         let mut body_acc = [0.0; 6];
         if st.rbf {
@@ -360,7 +360,7 @@ impl Controller for AnsController {
         let mut v = Eta::zeros();
         for j in 0..6 {
             let c = self.params.dof[j].c;
-            // 5. Robust term Q (eq. 13).
+            // 5. Robust term Q (paper eq. (13)).
             let k1 = self.gains[j].k1;
             q[j] = match st.robust {
                 RobustTerm::SuperTwisting => -k1 * n1(s[j]) + self.beta[j],
@@ -374,7 +374,7 @@ impl Controller for AnsController {
         if st.nominal_feedforward {
             v -= auv_dynamics::earth::lumped_g(&self.nominal, &m.eta, &m.nu);
         }
-        // 7. τ = M₀ J⁻¹ v (eq. 10 with Jᵀ M_η = M₀ J⁻¹).
+        // 7. τ = M₀ J⁻¹ v (paper eq. (10) with Jᵀ M_η = M₀ J⁻¹).
         let tau_raw = self.m0 * att.j_inv(&v);
         // 8. Direction-preserving saturation (a non-finite demand is replaced by zero).
         let (tau, rho, saturated) = saturate_demand(&tau_raw, &st.tau_max);

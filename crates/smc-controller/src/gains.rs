@@ -1,7 +1,7 @@
-//! The super-twisting pieces of the ANS law: N₁, N₂ (eqs. 19–20) and the gains k₁, k₂ built
-//! from A, H, K, B (eqs. 17–18).
+//! The super-twisting pieces of the ANS law: N₁, N₂ (paper eqs. (19)–(20)) and the gains k₁, k₂ built
+//! from A, H, K, B (paper eqs. (17)–(18)).
 
-/// sgn with sgn(0) = 0 (the paper's eq. 46).
+/// sgn with sgn(0) = 0 (paper eq. (46)).
 #[inline(always)]
 pub fn sgn(s: f64) -> f64 {
     if s > 0.0 {
@@ -13,7 +13,7 @@ pub fn sgn(s: f64) -> f64 {
     }
 }
 
-/// N₁(s) = |s|^½ sgn(s) + s, the paper's eq. (19).
+/// N₁(s) = |s|^½ sgn(s) + s, paper eq. (19).
 #[inline(always)]
 pub fn n1(s: f64) -> f64 {
     s.abs().sqrt() * sgn(s) + s
@@ -29,25 +29,25 @@ pub fn n2(s: f64, kappa: f64) -> f64 {
     0.5 * sgn(s) + kappa * s.abs().sqrt() * sgn(s) + s
 }
 
-/// κ = 3/2: the coefficient of N₂ for which N₂ = N₁′·N₁ (eq. 45).
+/// κ = 3/2: the coefficient of N₂ for which N₂ = N₁′·N₁ (paper eq. (45)).
 pub const N2_COEFFICIENT_PROOF: f64 = 1.5;
-/// κ = 1/3: the coefficient as printed in the paper's eq. (20).
+/// κ = 1/3: the coefficient as printed in paper eq. (20).
 pub const N2_COEFFICIENT_PRINTED: f64 = 1.0 / 3.0;
 
-/// Which form of eq. (17)'s last term to use.
+/// Which form of paper eq. (17)'s last term to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum GainFormula {
-    /// The paper's eq. (17) as printed: last term K/B.
+    /// Paper eq. (17) as printed: last term K/B.
     #[default]
     Paper,
     /// The variable-gain super-twisting form of Gonzalez, Moreno & Fridman (2012): 2HK/B.
     Vgsta,
 }
 
-/// Upper clamp on k₁ after eq. (17) (a tiny H·B makes K²/(4HB) astronomically large).
+/// Upper clamp on k₁ after paper eq. (17) (a tiny H·B makes K²/(4HB) astronomically large).
 pub const K1_MAX: f64 = 500.0;
-/// Upper clamp on k₂ after eq. (18).
+/// Upper clamp on k₂ after paper eq. (18).
 pub const K2_MAX: f64 = 2000.0;
 
 /// Super-twisting gains of one DOF.
@@ -61,8 +61,8 @@ pub struct StGains {
     pub clamped: bool,
 }
 
-/// k₁ = A + K²/(4HB) + H/B + 2H + 8H³/B + K/B (eq. 17; `Vgsta`: last term 2HK/B) and
-/// k₂ = B + 4H² + 2H k₁ (eq. 18), then clamped to [`K1_MAX`], [`K2_MAX`]. Requires
+/// k₁ = A + K²/(4HB) + H/B + 2H + 8H³/B + K/B (paper eq. (17); `Vgsta`: last term 2HK/B) and
+/// k₂ = B + 4H² + 2H k₁ (paper eq. (18)), then clamped to [`K1_MAX`], [`K2_MAX`]. Requires
 /// A, H, B > 0 and K ≥ 0 (the parameter bounds guarantee it).
 pub fn st_gains(a: f64, h: f64, k: f64, b: f64, formula: GainFormula) -> StGains {
     let last = match formula {

@@ -4,11 +4,11 @@
 //! in the coherent reading of `docs/controllers.md`:
 //!
 //! ```text
-//! s_j = ė_j + c_j e_j                                   (eq. 9, F̂ ≡ 0)
-//! f̂_j = Ŵ_jᵀ h(x_j)                                     (eqs. 11–12, one lumped network)
-//! Q_j = −k₁ⱼ N₁(s_j) + β_j,   β̇_j = −k₂ⱼ N₂(s_j)          (eqs. 13–14, 19–20)
-//! k₁ⱼ, k₂ⱼ from A_j, H_j, K_j, B_j                        (eqs. 17–18)
-//! τ = Jᵀ M_η (η̈_d + C ė − f̂ − Q) = M₀ J⁻¹ (η̈_d + C ė − f̂ − Q)   (eq. 10)
+//! s_j = ė_j + c_j e_j                                   (paper eq. (9), F̂ ≡ 0)
+//! f̂_j = Ŵ_jᵀ h(x_j)                                     (paper eqs. (11)–(12), one lumped network)
+//! Q_j = −k₁ⱼ N₁(s_j) + β_j,   β̇_j = −k₂ⱼ N₂(s_j)          (paper eqs. (13)–(14) and paper eqs. (19)–(20))
+//! k₁ⱼ, k₂ⱼ from A_j, H_j, K_j, B_j                        (paper eqs. (17)–(18))
+//! τ = Jᵀ M_η (η̈_d + C ė − f̂ − Q) = M₀ J⁻¹ (η̈_d + C ė − f̂ − Q)   (paper eq. (10))
 //! Ŵ̇_j = −γ_j (s_j h + σ Ŵ_j), ‖Ŵ_j‖ ≤ W_max               (adaptation, docs/controllers.md)
 //! ```
 //!

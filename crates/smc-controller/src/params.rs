@@ -3,8 +3,8 @@
 //!
 //! Per DOF j ∈ {x, y, z, phi, theta, psi} there are six parameters
 //! (`docs/controllers.md#the-tunable-vector`):
-//! the sliding-surface slope c_j (eq. 9), the four constants A_j, H_j, K_j, B_j that build the
-//! super-twisting gains (eqs. 17–18), and the RBF learning rate γ_j (the paper leaves it
+//! the sliding-surface slope c_j (paper eq. (9)), the four constants A_j, H_j, K_j, B_j that build the
+//! super-twisting gains (paper eqs. (17)–(18)), and the RBF learning rate γ_j (the paper leaves it
 //! unspecified). The vector is DOF-major: [c_x, a_x, h_x, k_x, b_x, gamma_x, c_y, …].
 
 use crate::AnsError;
@@ -57,15 +57,15 @@ pub const BOUNDS: [ParamBound; PER_DOF] = [
 /// One DOF's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DofParams {
-    /// Sliding-surface slope c_j (1/s), eq. (9).
+    /// Sliding-surface slope c_j (1/s), paper eq. (9).
     pub c: f64,
-    /// A_j of eq. (17) (margin).
+    /// A_j of paper eq. (17) (margin).
     pub a: f64,
-    /// H_j of eqs. (17)–(18).
+    /// H_j of paper eqs. (17)–(18).
     pub h: f64,
-    /// K_j of eq. (17) (bound on the perturbation's rate).
+    /// K_j of paper eq. (17) (bound on the perturbation's rate).
     pub k: f64,
-    /// B_j of eqs. (17)–(18).
+    /// B_j of paper eqs. (17)–(18).
     pub b: f64,
     /// RBF learning rate γ_j (`docs/controllers.md#weight-adaptation`).
     pub gamma: f64,

@@ -6,7 +6,7 @@ use auv_dynamics::Remus;
 use smc_controller::gains::{GainFormula, N2_COEFFICIENT_PROOF, n1, n2, sgn, st_gains};
 use smc_controller::{AnsController, AnsParams, AnsSettings};
 
-/// ẍ = u + f(t) with f = sin t, x_d = 0, s = ẋ + x; u = −x_dot_term − k₁N₁(s) + β (eq. 13),
+/// ẍ = u + f(t) with f = sin t, x_d = 0, s = ẋ + x; u = −x_dot_term − k₁N₁(s) + β (paper eq. (13)),
 /// integrated at step dt (plant by exact double-integrator update with u held, β by Euler).
 /// Returns sup |s| over t > 5 s and the control's total variation.
 fn super_twisting_run(dt: f64, sign_smc: bool) -> (f64, f64) {

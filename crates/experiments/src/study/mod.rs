@@ -20,7 +20,7 @@
 //! threads, any sharding and any interruption.
 //!
 //! The studies: [`tuning`] (population, Fig. 3; convergence, Table 1 / Fig. 4),
-//! [`table2`] (Table 2, Fig. 9, eq. 64) and [`tracking`] (Figs. 5–8). Protocol and choices:
+//! [`table2`] (Table 2, Fig. 9, paper eq. (64)) and [`tracking`] (Figs. 5–8). Protocol and choices:
 //! `docs/studies.md`.
 
 pub mod output;
@@ -179,7 +179,7 @@ pub struct Outcome {
     pub wall_s: f64,
 }
 
-/// A study's tuning run: `controller` tuned by `algorithm` on `cases` (the mean of eq. 58
+/// A study's tuning run: `controller` tuned by `algorithm` on `cases` (the mean of paper eq. (58)
 /// over them) from a random or warm start, no checkpoints. Nothing in a study reads the
 /// population statistics, so bound-aware evaluation may also skip every candidate whose cost
 /// would only enter them ([`crate::tuning::Progress::BestSoFar`]): every result is

@@ -4,7 +4,7 @@
 //! Both are grids of named cases × controllers; a run is one (case, controller) evaluated
 //! on n samples (disturbance seeds S, S + 1, …), so its record holds n closed loops. With
 //! `retune`, ANS (by IGWO) and ANFSGA (by GA) are first tuned for the case with the same
-//! budget and tuning seeds (the shipped defaults' protocol: mean of eq. 58 over the case
+//! budget and tuning seeds (the shipped defaults' protocol: mean of paper eq. (58) over the case
 //! seeds 101–104, warm start), and the tuned parameters are then evaluated on the samples;
 //! the other controllers run their shipped defaults (they are not tuned in the paper).
 //!
@@ -94,7 +94,7 @@ pub struct GridRecord {
     pub case: usize,
     /// The controller.
     pub controller: String,
-    /// Eq. (58) per sample (the failure penalty for a diverged run).
+    /// Paper eq. (58) per sample (the failure penalty for a diverged run).
     pub costs: Vec<f64>,
     /// Transient parts (t < 5 s) per sample.
     pub transient: Vec<f64>,
@@ -281,7 +281,7 @@ struct CellStats {
     saturation_fraction: f64,
     cost_transient: f64,
     cost_steady: f64,
-    /// EP of the first controller over this one (eq. 64), with its paired bootstrap CI.
+    /// EP of the first controller over this one (paper eq. (64)), with its paired bootstrap CI.
     enhancement_percent: Option<f64>,
     enhancement_ci: Option<st::Interval>,
     first_wins: Option<usize>,

@@ -1,4 +1,4 @@
-//! The controller comparison of the paper's Table 2, Fig. 9 and eq. (64), with statistics.
+//! The controller comparison of the paper's Table 2, Fig. 9 and paper eq. (64), with statistics.
 //!
 //! Every controller with its embedded (tuned) defaults, or the parameters given, on one
 //! case over n samples, each realising the disturbances with its own seed (the study uses
@@ -6,7 +6,7 @@
 //! held out from every tuning).
 //! The paper's table is the first eight samples; the same statistics over all n (30 by
 //! default) show whether its ordering survives more samples. Per baseline B: the
-//! enhancement EP = (1 − J̄_first / J̄_B) × 100 % of eq. (64), the samples the first
+//! enhancement EP = (1 − J̄_first / J̄_B) × 100 % of paper eq. (64), the samples the first
 //! controller wins, a paired Wilcoxon signed-rank test, and percentile-bootstrap 95 %
 //! intervals of the mean difference J̄_B − J̄_first and of EP (resampling samples, paired).
 //! J is split per DOF and into its transient (t < 5 s) and steady parts, beside the effort
@@ -58,7 +58,7 @@ pub struct Table2Record {
     pub sample: usize,
     /// The disturbance seed.
     pub seed: u64,
-    /// Eq. (58), or the failure penalty.
+    /// Paper eq. (58), or the failure penalty.
     pub cost: f64,
     /// ISE summed over the six DOF.
     pub ise: f64,
@@ -351,7 +351,7 @@ impl Table2Study {
 /// The first controller against one other, on the same samples.
 #[derive(Debug, Clone, Serialize)]
 pub struct Versus {
-    /// EP of eq. (64) of the first controller over this one (%), from our means.
+    /// EP of paper eq. (64) of the first controller over this one (%), from our means.
     pub enhancement_percent: f64,
     /// Its percentile-bootstrap 95 % interval (samples resampled, paired).
     pub enhancement_ci: st::Interval,

@@ -1,5 +1,5 @@
 //! The tracking study of the paper's Figs. 5–8: every controller on every trajectory
-//! (`paper`: Figs. 5 and 6; `straight`: Fig. 7; `spiral`, eqs. 62–63: Fig. 8) under one
+//! (`paper`: Figs. 5 and 6; `straight`: Fig. 7; `spiral`, paper eqs. (62)–(63): Fig. 8) under one
 //! disturbance realisation (seed S), each run's time series in the `trajectory.csv` format
 //! of `auvlab track` and its `summary.json` (`DIR/<trajectory>/<controller>/`), and a table
 //! of the costs by trajectory with each trajectory's ranking.
@@ -22,7 +22,7 @@ pub struct TrackingRecord {
     pub trajectory: String,
     /// The disturbance seed.
     pub seed: u64,
-    /// Eq. (58) or the failure penalty.
+    /// Paper eq. (58) or the failure penalty.
     pub cost: f64,
     /// Left the envelope.
     pub diverged: bool,

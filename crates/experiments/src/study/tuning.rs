@@ -9,7 +9,7 @@
 //! and, at equal N, the same initial population (common random numbers: the comparison is
 //! paired, and a Friedman test blocks on r). Initial populations are random (no warm start).
 //! Each run's record carries the equivalent `auvlab tune` command, which reproduces its cost
-//! bit for bit, and the held-out cost of its best vector: the mean of eq. (58) over the
+//! bit for bit, and the held-out cost of its best vector: the mean of paper eq. (58) over the
 //! Table 2 seeds (1–8), which the tuning never saw.
 //!
 //! The convergence study takes each algorithm at one population — the one with the lowest
@@ -87,7 +87,7 @@ pub const HELDOUT_SEEDS: [u64; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
 pub struct TuningBase {
     /// The tuned controller (the paper: `ans`).
     pub controller: String,
-    /// The tuning case but its seed (the paper: case 1, eqs. 59–61, under the `paper`
+    /// The tuning case but its seed (the paper: case 1, paper eqs. (59)–(61), under the `paper`
     /// disturbances); the held-out cases are the same with the held-out seeds.
     pub case: CaseSpec,
     /// Iterations T of every run (the paper: 370).
@@ -948,7 +948,7 @@ impl Study for ConvergenceStudy {
         if paper {
             md += "\nThe paper columns are its printed Table 1 (its claim, not our computation).\n";
         }
-        // The final costs: eq. (64) of IGWO over each other algorithm and the tests.
+        // The final costs: paper eq. (64) of IGWO over each other algorithm and the tests.
         let finals: Vec<Vec<f64>> = per
             .iter()
             .map(|rs| rs.iter().map(|r| r.cost).collect())

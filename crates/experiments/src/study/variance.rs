@@ -2,11 +2,11 @@
 //!
 //! Each shipped default (ANS tuned by IGWO, ANFSGA tuned by GA) comes from one tuning run
 //! (optimiser seed 0). This study repeats that exact tuning protocol — same budget, same
-//! tuning cases (the mean of eq. 58 over the case seeds 101–104), the hand-set warm start —
+//! tuning cases (the mean of paper eq. (58) over the case seeds 101–104), the hand-set warm start —
 //! with K optimiser seeds S, S + 1, …, S + K − 1 (default S = 0, so tuning seed 0 reproduces
 //! the shipped file) and evaluates every result on the held-out Table 2 seeds 1–8. Tuning seed
 //! k of ANS is paired with tuning seed k of ANFSGA: a Wilcoxon signed-rank test and a paired
-//! bootstrap of eq. (64)'s enhancement say whether the ordering is a property of the
+//! bootstrap of paper eq. (64)'s enhancement say whether the ordering is a property of the
 //! controllers or of one tuning run.
 
 use super::output::{OutputFile, fmt_f64};

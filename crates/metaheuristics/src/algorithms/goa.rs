@@ -12,12 +12,12 @@ pub enum GoaDistance {
     /// block instead of the code's padded dummy coordinate).
     #[default]
     Blocks2,
-    /// Euclidean distance over all `D` coordinates (the paper's eq. 2.7; mealpy).
+    /// Euclidean distance over all `D` coordinates (Saremi et al. (2017), eq. (2.7); mealpy).
     Full,
 }
 
 /// Grasshopper Optimisation Algorithm, Saremi, Mirjalili & Lewis 2017 (Adv. Eng. Softw.
-/// 105:30–47), eq. 2.7:
+/// 105:30–47), Saremi et al. (2017), eq. (2.7):
 /// `Y_i = c · Σ_{j≠i} c (u − l)/2 · s(2 + d_ij mod 2) · (x_j − x_i)/d_ij + T̂`,
 /// `s(r) = f e^{−r/ℓ} − e^{−r}`, `c = c_max − t (c_max − c_min)/T`, target `T̂` = best so
 /// far; clip; always replace (synchronous).
@@ -105,7 +105,7 @@ impl SolverState for GoaState {
 }
 
 impl Goa {
-    /// The social force `s(r) = f e^{−r/ℓ} − e^{−r}` (eq. 2.3).
+    /// The social force `s(r) = f e^{−r/ℓ} − e^{−r}` (Saremi et al. (2017), eq. (2.3)).
     #[inline]
     pub fn s(&self, r: f64) -> f64 {
         self.f * (-r / self.l).exp() - (-r).exp()

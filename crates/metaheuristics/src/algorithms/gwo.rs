@@ -118,7 +118,7 @@ impl Leaders {
     }
 }
 
-/// The GWO position update (Mirjalili et al. 2014, eqs. 3.1–3.7) of every wolf of `pop`
+/// The GWO position update (Mirjalili et al. (2014), eqs. (3.1)–(3.7)) of every wolf of `pop`
 /// into `out`: `Y = (Σ_{L∈{α,β,δ}} X_L − A_L ⊙ |C_L ⊙ X_L − X|) / 3`, with
 /// `A_L = a(2r−1)`, `C_L = 2r` (independent per leader and dimension). No bound repair.
 ///

@@ -9,12 +9,14 @@ use serde::{Deserialize, Serialize};
 /// Improved GWO with dimension learning-based hunting, Nadimi-Shahraki, Taghian &
 /// Mirjalili 2021 (Expert Syst. Appl. 166:113917).
 ///
-/// Per iteration and wolf `i`: a GWO candidate `G_i` (eq. 11, `a = 2 − 2(t−1)/T`, leaders
-/// = best three of the current population) and a DLH candidate
-/// `H_{i,d} = X_{i,d} + r·(X_{n,d} − X_{π(i),d})` (eq. 12–13) where `n` is drawn per
-/// dimension from the neighbourhood `{j : ‖X_i − X_j‖ ≤ ‖X_i − G_i‖}` (eq. 12) and `π` is a
+/// Per iteration and wolf `i`: a GWO candidate `G_i` (Nadimi-Shahraki et al. (2021), eq. (11),
+/// `a = 2 − 2(t−1)/T`, leaders = best three of the current population) and a DLH candidate
+/// `H_{i,d} = X_{i,d} + r·(X_{n,d} − X_{π(i),d})` (Nadimi-Shahraki et al. (2021),
+/// eqs. (12)–(13)) where `n` is drawn per dimension from the neighbourhood
+/// `{j : ‖X_i − X_j‖ ≤ ‖X_i − G_i‖}` (Nadimi-Shahraki et al. (2021), eq. (12)) and `π` is a
 /// random permutation; both repaired by the midpoint rule; the better of the two replaces
-/// `X_i` only if it improves it (eq. 14–15). **2N evaluations per iteration.**
+/// `X_i` only if it improves it (Nadimi-Shahraki et al. (2021), eqs. (14)–(15)). **2N
+/// evaluations per iteration.**
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct IgwoDlh {
