@@ -399,7 +399,8 @@ fn check_outside_refs(rel: &str, text: &str) -> Vec<Finding> {
             .map(|(pat, why)| format!("`{pat}`: {why}"))
             .or_else(|| {
                 (!fenced && !fence && names_a_spec(&prose(rel, line))).then(|| {
-                    "\"the spec\": a document users do not have: cite docs/ or the paper".to_string()
+                    "\"the spec\": a document users do not have: cite docs/ or the paper"
+                        .to_string()
                 })
             });
         if let Some(message) = found {
