@@ -13,6 +13,26 @@
 //!   without the model knowing about them ([`Disturbed`]).
 //!
 //! This crate has no I/O and depends on nothing in the workspace.
+//!
+//! # Example
+//!
+//! ```
+//! use auv_core::{Eta, Tau, saturate_direction, tracking_error};
+//!
+//! // e = η_d − η with the angle errors wrapped to (−π, π]: a heading of 3.1 rad against a
+//! // measured −3.1 rad is 0.083 rad short, not 6.2 rad ahead.
+//! let e = tracking_error(
+//!     &Eta::new(0.0, 0.0, 0.0, 0.0, 0.0, 3.1),
+//!     &Eta::new(1.0, 0.0, 0.0, 0.0, 0.0, -3.1),
+//! );
+//! assert_eq!(e[0], -1.0);
+//! assert!((e[5] - (6.2 - std::f64::consts::TAU)).abs() < 1e-12);
+//!
+//! // Direction-preserving saturation scales the whole generalised force by the worst axis.
+//! let (tau, rho) = saturate_direction(&Tau::new(600.0, 150.0, 0.0, 0.0, 0.0, 0.0), &Tau::repeat(300.0));
+//! assert_eq!(rho, 2.0);
+//! assert_eq!((tau[0], tau[1]), (300.0, 75.0));
+//! ```
 
 pub mod control;
 pub mod environment;

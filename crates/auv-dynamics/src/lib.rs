@@ -23,6 +23,20 @@
 //! Sign conventions (Prestero): a positive rudder angle δr produces +Y at the tail and a
 //! negative yaw moment, turning the vehicle to port; a positive stern-plane angle δs
 //! produces −Z at the tail and a negative pitch moment, pitching the nose down.
+//!
+//! # Example
+//!
+//! ```
+//! use auv_core::{Eta, Nu};
+//! use auv_dynamics::{Remus, earth};
+//!
+//! let model = Remus::prestero();
+//! // Level, at the cruise speed of 1.5 m/s: the lumped term G(ζ) of paper eq. (8), the
+//! // acceleration of every non-control force in the earth frame, decelerates the vehicle.
+//! let g = earth::lumped_g(&model, &Eta::zeros(), &Nu::new(1.5, 0.0, 0.0, 0.0, 0.0, 0.0));
+//! assert!(g.iter().all(|a| a.is_finite()));
+//! assert!(g[0] < 0.0);
+//! ```
 
 pub mod earth;
 mod error;
@@ -37,3 +51,8 @@ pub use error::DynamicsError;
 pub use forms::{EulerForm, QuaternionForm, VehicleState};
 pub use model::{BodyCurrent, Remus, body_current};
 pub use params::{PRESTERO_REMUS_TOML, PRESTERO_YVV131_TOML, RemusParams, VEHICLE_NAMES};
+
+/// The README's "Using the crates" example, compiled and run by `cargo test --doc`.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

@@ -25,6 +25,26 @@
 //!   convergence, tracking, Table 2) with their statistics.
 //!
 //! Choices and measured figures: `docs/experiments.md`.
+//!
+//! # Example
+//!
+//! The computed-torque yardstick on the paper's case 1, without disturbances:
+//!
+//! ```
+//! use auv_core::NoDisturbance;
+//! use auv_dynamics::Remus;
+//! use experiments::{ClosedLoopSettings, DEFAULT_TAU_MAX, Trajectory, run_closed_loop};
+//!
+//! let plant = Remus::prestero();
+//! let trajectory = Trajectory::by_name("paper")?; // paper eqs. (59)–(61)
+//! let settings = ClosedLoopSettings::for_trajectory(&trajectory);
+//! let mut ctc = experiments::controllers::build("ctc", None, &plant, settings.step, DEFAULT_TAU_MAX)?;
+//! let run = run_closed_loop(&plant, &NoDisturbance, ctc.as_mut(), &trajectory, &settings, &mut ())?;
+//! assert!(!run.diverged);
+//! // The cost of paper eq. (58): finite, dominated by the initial 4-m offset in x.
+//! assert!(run.cost() > 5.0 && run.cost() < 50.0);
+//! # Ok::<(), experiments::ExperimentError>(())
+//! ```
 
 pub mod case;
 pub mod closed_loop;

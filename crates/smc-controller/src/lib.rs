@@ -14,6 +14,41 @@
 //!
 //! with direction-preserving saturation of τ and conditional integration (β and Ŵ frozen
 //! on saturated steps). [`AnsParams`] is the bounded tunable vector the optimisers search.
+//!
+//! # Example
+//!
+//! ```
+//! use auv_core::{ControlInput, Controller, Eta, Measurement, Nu, Reference, ReferencePoint, Tau};
+//! use auv_dynamics::Remus;
+//! use smc_controller::{AnsController, AnsParams, AnsSettings};
+//!
+//! /// Hold the pose η_d = (1 m, 0, 0, 0, 0, 0).
+//! struct Hold;
+//! impl Reference for Hold {
+//!     fn at(&self, _t: f64) -> ReferencePoint {
+//!         let eta = Eta::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+//!         ReferencePoint { eta, eta_dot: Eta::zeros(), eta_ddot: Eta::zeros() }
+//!     }
+//!     fn duration(&self) -> f64 {
+//!         10.0
+//!     }
+//!     fn name(&self) -> &str {
+//!         "hold"
+//!     }
+//! }
+//!
+//! let nominal = Remus::prestero();
+//! let settings = AnsSettings::new(0.01, Tau::repeat(1e5));
+//! let mut ans = AnsController::new(AnsParams::default(), settings, &nominal)?;
+//! let at_rest = Measurement { eta: Eta::zeros(), nu: Nu::zeros() };
+//! let out = ans.control(0.0, &at_rest, &Hold);
+//! let ControlInput::Generalized(tau) = out.input else {
+//!     panic!("ANS outputs a generalised force")
+//! };
+//! // 1 m short of the reference in x: the controller pushes forward.
+//! assert!(tau[0] > 0.0 && tau.iter().all(|f| f.is_finite()) && !out.saturated);
+//! # Ok::<(), smc_controller::AnsError>(())
+//! ```
 
 mod ans;
 mod error;
