@@ -1,5 +1,6 @@
 //! The fuzzy baselines (`baselines::anfsga`, `baselines::anfsmc`) beside the ANS controller:
-//! one control step each, and a full 20-s closed loop of case 1 (paper eqs. (59)–(61)) under the `paper`
+//! one control step each, and a full 20-s closed loop of case 1 (paper eqs. (59)–(61)) under the
+//! `paper`
 //! preset, built through `experiments::Case` exactly as `auvlab track` and `auvlab tune` build
 //! them. QPSO-MPC and the linear MPC have their own bench (`mpc`): they are three to four
 //! orders of magnitude slower per step.

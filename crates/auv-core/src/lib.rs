@@ -29,7 +29,8 @@
 //! assert!((e[5] - (6.2 - std::f64::consts::TAU)).abs() < 1e-12);
 //!
 //! // Direction-preserving saturation scales the whole generalised force by the worst axis.
-//! let (tau, rho) = saturate_direction(&Tau::new(600.0, 150.0, 0.0, 0.0, 0.0, 0.0), &Tau::repeat(300.0));
+//! let demand = Tau::new(600.0, 150.0, 0.0, 0.0, 0.0, 0.0);
+//! let (tau, rho) = saturate_direction(&demand, &Tau::repeat(300.0));
 //! assert_eq!(rho, 2.0);
 //! assert_eq!((tau[0], tau[1]), (300.0, 75.0));
 //! ```

@@ -1,5 +1,5 @@
-//! `auvlab compare`: the paper's controller comparison (Table 2, paper eq. (64)) in its quick form —
-//! ANSIGWO, ANFSGA, QPSO-MPC and ANFSMC with their embedded defaults on the paper's case 1
+//! `auvlab compare`: the paper's controller comparison (Table 2, paper eq. (64)) in its quick form
+//! — ANSIGWO, ANFSGA, QPSO-MPC and ANFSMC with their embedded defaults on the paper's case 1
 //! under the `paper` disturbances, eight seeds. Prints our table with the paper's printed
 //! means beside it (labelled), and writes `DIR/compare.json` (settings, per-controller
 //! statistics, every run) and `DIR/compare.csv` (one row per run), both atomically.
@@ -17,8 +17,8 @@ use std::path::PathBuf;
 /// Arguments of `auvlab compare`.
 #[derive(Debug, clap::Args)]
 pub struct CompareArgs {
-    /// Controllers, comma-separated; the first is the one whose enhancement (paper eq. (64)) over the
-    /// others is reported. Default: the paper's four.
+    /// Controllers, comma-separated; the first is the one whose enhancement (paper eq. (64)) over
+    /// the others is reported. Default: the paper's four.
     #[arg(long, value_name = "A,B,…", value_delimiter = ',')]
     pub controllers: Option<Vec<String>>,
     /// Reference trajectory: paper (paper eqs. (59)–(61)), straight, spiral.

@@ -44,7 +44,8 @@ pub struct TrackArgs {
     /// torque, the yardstick).
     #[arg(long, value_name = "NAME")]
     pub controller: String,
-    /// Reference trajectory: paper (paper eqs. (59)–(61)), straight (Fig. 7), spiral (paper eqs. (62)–(63)).
+    /// Reference trajectory: paper (paper eqs. (59)–(61)), straight (Fig. 7), spiral
+    /// (paper eqs. (62)–(63)).
     #[arg(long, value_name = "NAME")]
     pub trajectory: String,
     /// Disturbance preset (none, calm, paper, rough). Without it no disturbance acts and the
@@ -97,8 +98,8 @@ pub struct LoopArgs {
     /// X_d(0)) or on-reference (eta(0) = eta_d(0), nu(0) = J^-1 eta_d'(0)).
     #[arg(long, value_name = "MODE", default_value = "origin", value_parser = start_parser())]
     pub start: StartMode,
-    /// Overshoot Mp in the cost (paper eq. (58)): offset (relative to the initial offset), literal (the
-    /// paper's printed (zeta_d - zeta)/zeta x 100 %), textbook (step-response overshoot).
+    /// Overshoot Mp in the cost (paper eq. (58)): offset (relative to the initial offset), literal
+    /// (the paper's printed (zeta_d - zeta)/zeta x 100 %), textbook (step-response overshoot).
     #[arg(long, value_name = "MODE", default_value = "offset", value_parser = mp_parser())]
     pub mp: MpMode,
     /// Duration (s). Default: the trajectory's (20 s; spiral one lap, 52.36 s).

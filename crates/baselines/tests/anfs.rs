@@ -2,8 +2,8 @@
 //! `docs/baselines.md#model-knowledge-and-fairness` and
 //! `docs/controllers.md#the-law-step-by-step` (saturation, conditional integration, reset, no NaN),
 //! and a short local closed loop
-//! (RK4 on the quaternion form, 10-ms zero-order hold, the paper's case 1, paper eqs. (59)–(61)) that
-//! checks convergence without the `experiments` crate (which depends on this one).
+//! (RK4 on the quaternion form, 10-ms zero-order hold, the paper's case 1, paper eqs. (59)–(61))
+//! that checks convergence without the `experiments` crate (which depends on this one).
 
 #![allow(clippy::needless_range_loop)]
 use auv_core::{

@@ -1,6 +1,7 @@
 //! Branch-free, lane-wise sine and 2^x for the per-step wave and uncertainty sums.
 //!
-//! The wave load of paper eqs. (4)–(5) needs one sine (and, with depth attenuation, one exponential)
+//! The wave load of paper eqs. (4)–(5) needs one sine (and, with depth attenuation, one
+//! exponential)
 //! per spectral component at every RK4 stage, the lumped uncertainty one sine per axis. The
 //! standard library's `sin`/`exp` are accurate but branch on the argument and are scalar
 //! library calls; these kernels are straight-line IEEE arithmetic (no FMA, no table, no

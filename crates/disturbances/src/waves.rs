@@ -299,7 +299,8 @@ impl Lane {
     }
 }
 
-/// A realised wave field and its load model (paper eqs. (4)–(5)), a function of (t, position, heading).
+/// A realised wave field and its load model (paper eqs. (4)–(5)), a function of (t, position,
+/// heading).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Waves {
     components: usize,

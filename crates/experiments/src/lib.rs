@@ -2,7 +2,8 @@
 //!
 //! Closed loops, reference trajectories and the paper's cost (paper eq. (58)) for auvlab:
 //!
-//! * [`reference`]: the paper's references with analytic derivatives: case 1 (paper eqs. (59)–(61)),
+//! * [`reference`]: the paper's references with analytic derivatives: case 1
+//!   (paper eqs. (59)–(61)),
 //!   the straight line of Fig. 7, the second path (paper eqs. (62)–(63)), by name ([`Trajectory`]);
 //! * [`metrics`]: ISE, IAE, robust Mp, the cost J of paper eq. (58) made well-defined, and
 //!   the effort, chattering and tracking metrics
@@ -38,8 +39,10 @@
 //! let plant = Remus::prestero();
 //! let trajectory = Trajectory::by_name("paper")?; // paper eqs. (59)–(61)
 //! let settings = ClosedLoopSettings::for_trajectory(&trajectory);
-//! let mut ctc = experiments::controllers::build("ctc", None, &plant, settings.step, DEFAULT_TAU_MAX)?;
-//! let run = run_closed_loop(&plant, &NoDisturbance, ctc.as_mut(), &trajectory, &settings, &mut ())?;
+//! let mut ctc =
+//!     experiments::controllers::build("ctc", None, &plant, settings.step, DEFAULT_TAU_MAX)?;
+//! let run =
+//!     run_closed_loop(&plant, &NoDisturbance, ctc.as_mut(), &trajectory, &settings, &mut ())?;
 //! assert!(!run.diverged);
 //! // The cost of paper eq. (58): finite, dominated by the initial 4-m offset in x.
 //! assert!(run.cost() > 5.0 && run.cost() < 50.0);

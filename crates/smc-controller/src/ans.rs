@@ -28,7 +28,8 @@ pub enum RobustTerm {
 /// What the RBF networks see, and what they estimate (docs/controllers.md, "network inputs").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RbfInputs {
-    /// Default. The lumped term of paper eq. (8) is G(ζ) = J̇ν + J(η) a(ν, Θ) (+ disturbance), where
+    /// Default. The lumped term of paper eq. (8) is G(ζ) = J̇ν + J(η) a(ν, Θ) (+ disturbance),
+    /// where
     /// J̇ν is pure kinematics and a is the body-frame acceleration of every non-control force.
     /// Six networks estimate â_j, each from the two body states that dominate it in
     /// Prestero's sums: u̇ ← (u, w), v̇ ← (v, u), ẇ ← (w, u), ṗ ← (φ, p), q̇ ← (θ, q),

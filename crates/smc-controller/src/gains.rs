@@ -1,5 +1,5 @@
-//! The super-twisting pieces of the ANS law: N₁, N₂ (paper eqs. (19)–(20)) and the gains k₁, k₂ built
-//! from A, H, K, B (paper eqs. (17)–(18)).
+//! The super-twisting pieces of the ANS law: N₁, N₂ (paper eqs. (19)–(20)) and the gains k₁, k₂
+//! built from A, H, K, B (paper eqs. (17)–(18)).
 
 /// sgn with sgn(0) = 0 (paper eq. (46)).
 #[inline(always)]

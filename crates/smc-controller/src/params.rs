@@ -3,7 +3,8 @@
 //!
 //! Per DOF j ∈ {x, y, z, phi, theta, psi} there are six parameters
 //! (`docs/controllers.md#the-tunable-vector`):
-//! the sliding-surface slope c_j (paper eq. (9)), the four constants A_j, H_j, K_j, B_j that build the
+//! the sliding-surface slope c_j (paper eq. (9)), the four constants A_j, H_j, K_j, B_j that build
+//! the
 //! super-twisting gains (paper eqs. (17)–(18)), and the RBF learning rate γ_j (the paper leaves it
 //! unspecified). The vector is DOF-major: [c_x, a_x, h_x, k_x, b_x, gamma_x, c_y, …].
 

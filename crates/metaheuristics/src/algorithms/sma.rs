@@ -8,13 +8,15 @@ use serde::{Deserialize, Serialize};
 /// Slime Mould Algorithm, Li et al. 2020 (Future Gener. Comput. Syst. 111:300–323), as the
 /// authors' MATLAB code (`OriginalSMA`-like, always replace).
 ///
-/// * weights (Li et al. (2020), eq. (2.5)): `W_i = 1 ± r ⊙ log10(ρ_i + 1)`, `ρ_i = (F_i − bF)/(wF − bF)` of the
+/// * weights (Li et al. (2020), eq. (2.5)): `W_i = 1 ± r ⊙ log10(ρ_i + 1)`,
+///   `ρ_i = (F_i − bF)/(wF − bF)` of the
 ///   current population (`ρ = 0` when `wF = bF`, `ρ = 1` for an infinite cost); `+` for the
 ///   best half (1-based rank `k ≤ N/2`), `−` for the rest;
 /// * `a = artanh(1 − t/T)`, `b = 1 − t/T`, `p_i = tanh|F_i − DF|` (DF = best so far);
 /// * with probability `z` an agent is redrawn uniformly in the box; otherwise per
 ///   dimension: with probability `p_i`, `Y = X_b + vb·(W·X_A − X_B)` (`vb ~ U(−a, a)`, `A, B`
-///   uniform over all agents, per dimension), else `Y = vc·X` (`vc ~ U(−b, b)`) (Li et al. (2020), eq. (2.7));
+///   uniform over all agents, per dimension), else `Y = vc·X` (`vc ~ U(−b, b)`) (Li et al. (2020),
+///   eq. (2.7));
 /// * clip, evaluate, replace.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -63,7 +65,8 @@ impl SolverState for SmaState {
     }
 }
 
-/// The SMA weights of Li et al. (2020), eq. (2.5), for costs `f` into `w` (`N × D`), using `r` for the draws.
+/// The SMA weights of Li et al. (2020), eq. (2.5), for costs `f` into `w` (`N × D`), using `r` for
+/// the draws.
 pub fn sma_weights(
     f: &[f64],
     d: usize,
