@@ -13,8 +13,8 @@ struct T1 {
 
 /// T1: ẍ = f + a, f = 2 (unknown), x(0) = 0.5, x_d = 0, c = 1,
 /// Q = −5s, γ = 20, σ = 1e-3, W_max = 50, 25-node network on x = [e, ė], dt = 0.005, 20 s.
-/// Control (`docs/controllers.md#the-law-step-by-step`): a = ẍ_d + c·ė − f̂ − Q, e = x_d − x, s = ė
-/// + c·e, so ṡ = Q + f̂ − f.
+/// Control (`docs/controllers.md#the-law-step-by-step`): a = ẍ_d + c·ė − f̂ − Q, e = x_d − x,
+/// s = ė + c·e, so ṡ = Q + f̂ − f.
 /// `sign = +1` is the law as implemented (Ŵ̇ = −γ s h); `−1` feeds −s (the wrong sign).
 fn run_t1(sign: f64) -> T1 {
     let grid = GaussianGrid::uniform(2, -1.0, 1.0, 5, 0.5).unwrap();
