@@ -1,5 +1,5 @@
 //! The comparison figures: Fig. 9 / Table 2 (per-sample cost, means with their spread and
-//! paper eq. (64), the transient/steady split) and the lead's robustness studies: sensitivity (a
+//! paper eq. (64), the transient/steady split) and the robustness studies: sensitivity (a
 //! forest plot of EP), robustness (curves per sweep and a heat map of the grid) and
 //! tuning variance (held-out J per controller over tuning seeds).
 
