@@ -1,12 +1,13 @@
-//! The paper's cost (eq. 58, made well-defined by controllers spec §1.9) and the extra
-//! metrics of spec §6.2, accumulated online, one sample per step, no per-step storage.
+//! The paper's cost (paper eq. (58), made well-defined:
+//! `docs/experiments.md#metrics-experimentsmetrics`) and the
+//! extra metrics, accumulated online, one sample per step, no per-step storage.
 //!
 //! On the step grid t_k = k·h, k = 0..N, with e_k = η_d(t_k) − η(t_k) (angles wrapped):
 //!
 //! ```text
 //! ISE_j = Σ_k h (e²_j,k + e²_j,k+1)/2          IAE_j = Σ_k h (|e_j,k| + |e_j,k+1|)/2   (trapezoid)
 //! Mp_j  = 0 if |e_j,0| < 1e-3, else 100 · max(0, max_k(−sgn(e_j,0) e_j,k)) / |e_j,0|   [%]
-//! J     = Σ_j (ISE_j + IAE_j + Mp_j/4)                                               (eq. 58)
+//! J     = Σ_j (ISE_j + IAE_j + Mp_j/4)                                               (paper eq. (58))
 //! ```
 //!
 //! Mp_j above is the default [`MpMode::Offset`]; [`MpMode::Literal`] (the paper's printed
@@ -20,9 +21,10 @@
 //!
 //! Control metrics over the N inputs τ_k held on [t_k, t_k+1) (zero-order hold):
 //! effort_j = ∫|τ_j| dt = Σ_k h|τ_j,k| (exact for the held input; N or N·m times s),
-//! chattering_j = Σ_k |τ_j,k+1 − τ_j,k| (total variation, N or N·m; spec §6.2's TV_j is this
-//! divided by T), saturation fraction = saturated steps / N. Tracking after a settling time
-//! t_s (default 5 s, spec §6.2): rms_j = √(mean over t_k ≥ t_s of e²_j,k) and
+//! chattering_j = Σ_k |τ_j,k+1 − τ_j,k| (total variation, N or N·m; divided by T it is the
+//! total-variation rate in N/s), saturation fraction = saturated steps / N. Tracking after a
+//! settling time
+//! t_s (default 5 s, after the initial transient): rms_j = √(mean over t_k ≥ t_s of e²_j,k) and
 //! peak_j = max over t_k ≥ t_s of |e_j,k|.
 
 use crate::SimError;
@@ -30,10 +32,11 @@ use auv_core::{Eta, Tau, wrap_angle};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// |e_j(0)| below which a DOF counts as starting on its reference: Mp_j = 0 (spec §1.9).
+/// |e_j(0)| below which a DOF counts as starting on its reference: Mp_j = 0
+/// (`docs/experiments.md#metrics-experimentsmetrics`).
 pub const MP_EPSILON: f64 = 1e-3;
 
-/// Default settling time (s) before the RMS and peak errors are taken (spec §6.2).
+/// Default settling time (s) before the RMS and peak errors are taken.
 pub const DEFAULT_SETTLE_TIME: f64 = 5.0;
 
 /// |ζ_j| (m for x, y, z; rad for φ, θ, ψ) below which the paper's literal
@@ -102,7 +105,7 @@ impl std::fmt::Display for MpMode {
 /// The metrics of one run (per DOF in the order x, y, z, φ, θ, ψ; forces X, Y, Z, K, M, N).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
-    /// J of eq. (58): Σ_j (ISE_j + IAE_j + Mp_j/4), Mp of the chosen [`MpMode`].
+    /// J of paper eq. (58): Σ_j (ISE_j + IAE_j + Mp_j/4), Mp of the chosen [`MpMode`].
     pub cost: f64,
     /// The part of J before the settling time: ISE + IAE of the trapezoid intervals that
     /// start before it, plus Σ_j Mp_j/4.
@@ -368,14 +371,14 @@ impl MetricsAccumulator {
         })
     }
 
-    /// J of eq. (58) from its terms, the one expression [`MetricsAccumulator::finish`] and
+    /// J of paper eq. (58) from its terms, the one expression [`MetricsAccumulator::finish`] and
     /// [`MetricsAccumulator::cost_lower_bound`] share.
     #[inline]
     fn cost_of(ise: &[f64; 6], iae: &[f64; 6], mp: &[f64; 6]) -> f64 {
         (0..6).map(|j| ise[j] + iae[j] + mp[j] / 4.0).sum()
     }
 
-    /// A lower bound of the cost J (eq. 58) that the run will have when it completes,
+    /// A lower bound of the cost J (paper eq. (58)) that the run will have when it completes,
     /// whatever samples are pushed after these: J of the samples so far.
     ///
     /// Why it is one, in floating point: every ISE_j and IAE_j only grows (each trapezoid

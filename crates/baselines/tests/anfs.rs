@@ -1,6 +1,8 @@
-//! ANFSGA and ANFSMC one step at a time: the interface rules of controllers spec §3.1 and
-//! §1.7 (saturation, conditional integration, reset, no NaN), and a short closed loop on the
-//! paper's case (paper eqs. (59)–(61)) through `auv-sim`'s references and loop.
+//! ANFSGA and ANFSMC one step at a time: the interface rules of
+//! `docs/baselines.md#model-knowledge-and-fairness` and
+//! `docs/controllers.md#the-law-step-by-step` (saturation, conditional integration, reset, no NaN),
+//! and a short closed loop on the paper's case (paper eqs. (59)–(61)) through `auv-sim`'s
+//! references and loop.
 
 use auv_core::{ControlInput, Controller, Eta, Measurement, NoDisturbance, Nu, Tau};
 use auv_dynamics::{DEFAULT_TAU_MAX as TAU_MAX, Remus};

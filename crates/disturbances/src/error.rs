@@ -75,7 +75,7 @@ pub type Error = DisturbanceError;
 /// `Result` with this crate's [`Error`] as the default error type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
-/// Checks helpers shared by the spec validators.
+/// Checks helpers shared by the settings validators.
 pub(crate) mod check {
     use super::DisturbanceError;
 

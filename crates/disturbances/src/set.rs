@@ -10,7 +10,7 @@ use auv_dynamics::RemusParams;
 ///
 /// The components write disjoint parts of the [`Environment`] (current → `current`,
 /// `current_rate`; waves → `force`; lumped uncertainty → `acceleration`), so the set's
-/// environment is their sum (paper eq. 2: D = D_oc + D_wa, plus d_i). With no component it
+/// environment is their sum (paper eq. (2): D = D_oc + D_wa, plus d_i). With no component it
 /// is exactly [`Environment::CALM`], and a model under it reproduces the undisturbed model
 /// bit for bit.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -1,10 +1,10 @@
-//! The figures of `docs/baselines-anfs.md`: the fuzzy sliding-mode baselines ANFSGA and
+//! The figures of `docs/baselines.md` ("Measured"): the fuzzy sliding-mode baselines ANFSGA and
 //! ANFSMC, with their defaults and as the controllers' descriptions print them, on the
 //! paper's case without disturbances and under the `paper` preset.
 //!
 //! `cargo run --release -p experiments --example anfs_report [seeds]`
 //!
-//! Prints, per variant, the undisturbed run (cost of eq. (58), peak and RMS errors after 5 s,
+//! Prints, per variant, the undisturbed run (cost of paper eq. (58), peak and RMS errors after 5 s,
 //! saturated fraction, wall time per run), then over seeds 1..=N (default 8) of the `paper`
 //! preset the mean and standard deviation of the cost, the worst peak errors, the largest
 //! saturated fraction and the number of diverged runs.
@@ -96,7 +96,7 @@ fn main() {
             ),
         ),
         (
-            "anfsga spec §3.3 as written".into(),
+            "anfsga standard form".into(),
             mk_ga(AnfsgaParams::spec_table(), &spec_ga),
         ),
         (
@@ -107,7 +107,7 @@ fn main() {
             ),
         ),
         (
-            "anfsmc spec §3.4 table".into(),
+            "anfsmc standard form".into(),
             mk_mc(AnfsmcParams::spec_table(), spec_mc),
         ),
     ];

@@ -1,4 +1,4 @@
-//! The QPSO-MPC budget study of `docs/baselines-mpc.md` (minutes of CPU), and one run
+//! The QPSO-MPC budget study of `docs/baselines.md#4-figures` (minutes of CPU), and one run
 //! printed in detail.
 //!
 //! ```text

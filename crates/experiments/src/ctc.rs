@@ -1,6 +1,6 @@
 //! The yardstick: exact-model computed torque in the earth frame.
 //!
-//! With the earth-fixed form of eq. (8), η̈ = G(ζ) + R(ζ)τ, R = J M⁻¹, the law
+//! With the earth-fixed form of paper eq. (8), η̈ = G(ζ) + R(ζ)τ, R = J M⁻¹, the law
 //!
 //! ```text
 //! τ = M J⁻¹ (η̈_d + K_d ė + K_p e − G(ζ)),   e = η_d − η (angles wrapped),  ė = η̇_d − J(η)ν
@@ -8,8 +8,8 @@
 //!
 //! makes the error dynamics ë + K_d ė + K_p e = 0 when the model is exact and τ is applied
 //! continuously. Gains K_p = ω², K_d = 2ω (critically damped, every DOF). The output is
-//! saturated direction-preservingly (controllers spec §1.7 step 8): ρ = max_i |τ_i|/τ_max,i,
-//! τ ← τ/ρ if ρ > 1. It has no internal state.
+//! saturated direction-preservingly (`docs/controllers.md#the-law-step-by-step`, step 8): ρ = max_i
+//! |τ_i|/τ_max,i, τ ← τ/ρ if ρ > 1. It has no internal state.
 //!
 //! G(ζ) = J̇ν + J M⁻¹(−C(ν)ν − D(ν)ν − g(η)) is `auv_dynamics::earth::lumped_g`, evaluated
 //! here with the trigonometric functions computed once per step (tested equal).
@@ -138,7 +138,7 @@ impl ComputedTorque {
 
 /// The inverse dynamics of a reference point on `model`: the body force that makes the
 /// vehicle follow the reference exactly, τ_ff = M J⁻¹(η̈_d − G(η_d, ν_d)) with
-/// ν_d = J⁻¹(η_d) η̇_d (eq. 8 solved for τ; no disturbance, no feedback).
+/// ν_d = J⁻¹(η_d) η̇_d (paper eq. (8) solved for τ; no disturbance, no feedback).
 pub fn inverse_dynamics(model: &Remus, t: f64, reference: &dyn Reference) -> Tau {
     let p = reference.at(t);
     let on = Measurement {
@@ -180,7 +180,8 @@ pub(crate) fn validate_tau_max(tau_max: &Tau) -> Result<(), ExperimentError> {
     Ok(())
 }
 
-/// [`auv_core::saturate_direction`] with the saturation as a flag: ρ = maxᵢ |τᵢ|/τ_max,i;
+/// [`auv_core::saturate_direction`] with the saturation as a flag
+/// (`docs/controllers.md#the-law-step-by-step`, step 8): ρ = maxᵢ |τᵢ|/τ_max,i;
 /// if ρ > 1 returns (τ/ρ, true), else (τ, false).
 #[inline]
 pub fn saturate_flagged(tau: &Tau, tau_max: &Tau) -> (Tau, bool) {

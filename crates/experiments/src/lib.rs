@@ -15,13 +15,35 @@
 //!   protocol), the one path through which `track` and `tune` evaluate a controller;
 //! * [`tuning`]: closed-loop tuning, a controller's tunable vector as an optimiser's problem
 //!   (ANSIGWO = ANS tuned by IGWO, ANFSGA = ANFS tuned by GA);
-//! * [`compare`]: the paper's controller comparison (Table 2, eq. 64) in its quick form;
+//! * [`compare`]: the paper's controller comparison (Table 2, paper eq. (64)) in its quick form;
 //! * [`replay`]: a recorded force sequence played back open loop ([`Replay`]);
 //! * [`spec`]: a case as data ([`CaseSpec`]), what studies record and rebuild;
 //! * [`study`]: the paper's Section 4 as resumable, shardable studies (population,
 //!   convergence, tracking, Table 2) with their statistics.
 //!
 //! Choices and measured figures: `docs/experiments.md`.
+//!
+//! # Example
+//!
+//! The computed-torque yardstick on the paper's case 1, without disturbances:
+//!
+//! ```
+//! use auv_core::NoDisturbance;
+//! use auv_dynamics::Remus;
+//! use experiments::{ClosedLoopSettings, DEFAULT_TAU_MAX, Trajectory, run_closed_loop};
+//!
+//! let plant = Remus::prestero();
+//! let trajectory = Trajectory::by_name("paper")?; // paper eqs. (59)–(61)
+//! let settings = ClosedLoopSettings::for_trajectory(&trajectory);
+//! let mut ctc =
+//!     experiments::controllers::build("ctc", None, &plant, settings.step, DEFAULT_TAU_MAX)?;
+//! let run =
+//!     run_closed_loop(&plant, &NoDisturbance, ctc.as_mut(), &trajectory, &settings, &mut ())?;
+//! assert!(!run.diverged);
+//! // The cost of paper eq. (58): finite, dominated by the initial 4-m offset in x.
+//! assert!(run.cost() > 5.0 && run.cost() < 50.0);
+//! # Ok::<(), experiments::ExperimentError>(())
+//! ```
 
 pub mod case;
 pub mod compare;

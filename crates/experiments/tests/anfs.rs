@@ -1,9 +1,9 @@
 //! The fuzzy sliding-mode baselines ANFSGA and ANFSMC (crate `baselines`) in the closed loop
 //! of `experiments`: tracking of the paper's case without disturbances (peak and RMS errors
-//! after 5 s, the cost of eq. 58, saturation), determinism, and a disturbed run.
+//! after 5 s, the cost of paper eq. (58), saturation), determinism, and a disturbed run.
 //!
-//! The figures of `docs/baselines-anfs.md` (8 seeds of the `paper` preset) are printed by
-//! `cargo run --release -p experiments --example anfs_report`.
+//! The figures of `docs/baselines.md` ("Measured"; 8 seeds of the `paper` preset) are printed
+//! by `cargo run --release -p experiments --example anfs_report`.
 
 use auv_core::{Controller, NoDisturbance};
 use auv_dynamics::Remus;
@@ -88,8 +88,8 @@ fn anfsmc_tracks_the_paper_case() {
 
 #[test]
 fn the_spec_table_is_a_weaker_anfsga() {
-    // What the departures from spec §3.3 buy (docs/baselines-anfs.md): the spec's table,
-    // error inputs and |θ| ≤ 30 leave decimetres of error on this vehicle.
+    // What the departures from the standard form buy (docs/baselines.md#anfsga-baselinesanfsga):
+    // the standard-form table, error inputs and |θ| ≤ 30 leave decimetres of error on this vehicle.
     let model = Remus::prestero();
     let mut settings =
         AnfsgaSettings::new(STEP, DEFAULT_TAU_MAX).with_inputs(ApproximatorInputs::Errors);

@@ -1,4 +1,4 @@
-//! The ANS controller: one control step in the normative order of controllers spec §1.7.
+//! The ANS controller: one control step in the order of `docs/controllers.md#the-law-step-by-step`.
 
 use crate::gains::{GainFormula, N2_COEFFICIENT_PROOF, StGains, n1, n2, st_gains};
 use crate::{AnsError, AnsParams};
@@ -13,10 +13,10 @@ use rbf_network::{AdaptationLaw, Grid2Network};
 /// Gaussian nodes per network input: each network is a `RBF_NODES` × `RBF_NODES` grid.
 pub const RBF_NODES: usize = 5;
 
-/// The robust term Q of eq. (13).
+/// The robust term Q of paper eq. (13).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RobustTerm {
-    /// The paper's super-twisting-like term Q = −k₁N₁(s) + β, β̇ = −k₂N₂(s) (eqs. 13–14).
+    /// The paper's super-twisting-like term Q = −k₁N₁(s) + β, β̇ = −k₂N₂(s) (paper eqs. (13)–(14)).
     SuperTwisting,
     /// A plain boundary-layer SMC for ablation: Q = −k₁ (sat(s/φ) + s), no integral state.
     BoundaryLayer {
@@ -28,7 +28,8 @@ pub enum RobustTerm {
 /// What the RBF networks see, and what they estimate (docs/controllers.md, "network inputs").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RbfInputs {
-    /// Default. The lumped term of eq. (8) is G(ζ) = J̇ν + J(η) a(ν, Θ) (+ disturbance), where
+    /// Default. The lumped term of paper eq. (8) is G(ζ) = J̇ν + J(η) a(ν, Θ) (+ disturbance),
+    /// where
     /// J̇ν is pure kinematics and a is the body-frame acceleration of every non-control force.
     /// Six networks estimate â_j, each from the two body states that dominate it in
     /// Prestero's sums: u̇ ← (u, w), v̇ ← (v, u), ẇ ← (w, u), ṗ ← (φ, p), q̇ ← (θ, q),
@@ -37,7 +38,8 @@ pub enum RbfInputs {
     /// Per earth-frame DOF, the inputs (s_j, η̇_j): the sliding variable and the DOF's rate.
     SlidingRate,
     /// Per earth-frame DOF, the errors (e_j, ė_j): the paper's "e_i is the input vector" and
-    /// the controllers spec's §1.3 default. It cannot represent a state-dependent G.
+    /// the obvious reading (`docs/controllers.md#the-networks-inputs`). It cannot represent a
+    /// state-dependent G.
     Errors,
 }
 
@@ -82,7 +84,7 @@ pub struct AnsSettings {
     pub w_max: f64,
     /// κ in N₂ (1.5 makes N₂ = N₁′N₁; the paper prints 1/3).
     pub n2_coefficient: f64,
-    /// Form of eq. (17).
+    /// Form of paper eq. (17).
     pub gain_formula: GainFormula,
     /// The robust term.
     pub robust: RobustTerm,
@@ -257,7 +259,7 @@ impl AnsController {
         &self.settings
     }
 
-    /// The super-twisting gains k₁, k₂ per DOF (eqs. 17–18).
+    /// The super-twisting gains k₁, k₂ per DOF (paper eqs. (17)–(18)).
     pub fn gains(&self) -> &[StGains; 6] {
         &self.gains
     }
@@ -300,7 +302,7 @@ impl Controller for AnsController {
         let (r, tm) = (&att.r, &att.t);
         let rates = att.earth_rates(&m.nu);
         let (body_v, body_w, ang, eta_dot) = (rates.v, rates.w, rates.ang, rates.eta_dot);
-        // 2.–3. Reference, errors and sliding variables (eq. 9).
+        // 2.–3. Reference, errors and sliding variables (paper eq. (9)).
         let rp = reference.at(t);
         let e = tracking_error_fast(&rp.eta, &m.eta);
         let e_dot = rp.eta_dot - eta_dot;
@@ -308,7 +310,7 @@ impl Controller for AnsController {
         for j in 0..6 {
             s[j] = e_dot[j] + self.params.dof[j].c * e[j];
         }
-        // 4. RBF estimate of the lumped term (eqs. 11–12).
+        // 4. RBF estimate of the lumped term (paper eqs. (11)–(12)).
         let mut f_hat = [0.0; 6];
         let mut body_acc = [0.0; 6];
         if st.rbf {
@@ -354,7 +356,7 @@ impl Controller for AnsController {
         let mut v = Eta::zeros();
         for j in 0..6 {
             let c = self.params.dof[j].c;
-            // 5. Robust term Q (eq. 13).
+            // 5. Robust term Q (paper eq. (13)).
             let k1 = self.gains[j].k1;
             q[j] = match st.robust {
                 RobustTerm::SuperTwisting => -k1 * n1(s[j]) + self.beta[j],
@@ -368,7 +370,7 @@ impl Controller for AnsController {
         if st.nominal_feedforward {
             v -= auv_dynamics::earth::lumped_g(&self.nominal, &m.eta, &m.nu);
         }
-        // 7. τ = M₀ J⁻¹ v (eq. 10 with Jᵀ M_η = M₀ J⁻¹).
+        // 7. τ = M₀ J⁻¹ v (paper eq. (10) with Jᵀ M_η = M₀ J⁻¹).
         let tau_raw = self.m0 * att.j_inv(&v);
         // 8. Direction-preserving saturation (a non-finite demand is replaced by zero).
         let (tau, rho, saturated) = saturate_demand(&tau_raw, &st.tau_max);
@@ -381,7 +383,8 @@ impl Controller for AnsController {
             }
             if st.rbf {
                 // Ŵ̇ = −γ(σ_j h + σŴ) with σ_j = s_j, or (Jᵀs)_j for body-frame networks
-                // (then V = ½sᵀs + Σ W̃ᵀW̃/2γ gives V̇ = sᵀQ − …, controllers spec §1.4).
+                // (then V = ½sᵀs + Σ W̃ᵀW̃/2γ gives V̇ = sᵀQ − …,
+                // docs/controllers.md#weight-adaptation).
                 let drive = match st.rbf_inputs {
                     RbfInputs::BodyState => {
                         let sl = r.transpose() * Vec3::new(s[0], s[1], s[2]);

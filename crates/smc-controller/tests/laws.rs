@@ -1,5 +1,5 @@
-//! The control laws on scalar plants (controllers spec §1.12, T2) and the controller's
-//! saturation and anti-windup (T6).
+//! The control laws on scalar plants (the super-twisting test, T2) and the controller's
+//! saturation and anti-windup (T6): `docs/controllers.md#tests-that-pin-the-law`.
 
 use auv_core::{ControlInput, Controller, Eta, Measurement, Nu, Tau};
 use auv_dynamics::Remus;
@@ -7,7 +7,7 @@ use auv_sim::testing::Hold;
 use smc_controller::gains::{GainFormula, N2_COEFFICIENT_PROOF, n1, n2, sgn, st_gains};
 use smc_controller::{AnsController, AnsParams, AnsSettings};
 
-/// ẍ = u + f(t) with f = sin t, x_d = 0, s = ẋ + x; u = −x_dot_term − k₁N₁(s) + β (eq. 13),
+/// ẍ = u + f(t) with f = sin t, x_d = 0, s = ẋ + x; u = −x_dot_term − k₁N₁(s) + β (paper eq. (13)),
 /// integrated at step dt (plant by exact double-integrator update with u held, β by Euler).
 /// Returns sup |s| over t > 5 s and the control's total variation.
 fn super_twisting_run(dt: f64, sign_smc: bool) -> (f64, f64) {

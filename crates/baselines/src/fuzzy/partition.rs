@@ -344,7 +344,7 @@ mod tests {
             None,
         ));
         assert!(e.starts_with("s.range"), "{e}");
-        // The spec's ANFSMC partition covers ±1.5 (0.36 at the edge).
+        // The standard-form ANFSMC partition covers ±1.5 (0.36 at the edge).
         assert!(p.with_range((-1.5, 1.5)).is_ok());
     }
 
