@@ -1,7 +1,8 @@
 //! Project automation for auvlab, in Rust rather than shell scripts (after rust-analyzer).
 //!
 //! ```text
-//! cargo xtask ci              # what .ci/run does: fmt check, clippy -D warnings, tests, slurm-test
+//! cargo xtask ci              # what .ci/run does: fmt check, clippy -D warnings, tests (both code paths), slurm-test
+//! cargo xtask bless           # regenerate the golden result files (docs/testing.md)
 //! cargo xtask bench [NAME]    # criterion benches (all, or one bench target) and a summary
 //! cargo xtask run-default     # the README's main job: reproduce --quick, into out/reproduce
 //! cargo xtask reproduce       # every figure and table of the paper's Section 4 and report.html
@@ -18,6 +19,7 @@ use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod bless;
 mod fuzz;
 mod slurm;
 
@@ -26,6 +28,7 @@ fn main() -> Result<()> {
     let root = project_root();
     match args.first().map(String::as_str) {
         Some("ci") => ci(&root),
+        Some("bless") => bless::bless(&root),
         Some("bench") => bench(&root, args.get(1).map(String::as_str)),
         Some("run-default") => run_default(&root),
         Some("reproduce") => reproduce(&root, &args[1..]),
@@ -44,8 +47,10 @@ const HELP: &str = "cargo xtask <task>
 
 tasks:
   ci             cargo fmt --check, clippy --workspace --all-targets -D warnings, cargo test --workspace --locked,
-                 slurm-test --dev, reproduce --quick into out/ci-reproduce and its browser check
+                 the dispatch-dependent crates' tests again on the portable path (AUVLAB_PORTABLE=1), slurm-test --dev, reproduce --quick into out/ci-reproduce and its browser check
                  (what .ci/run does)
+  bless          regenerate the golden result files (AUVLAB_BLESS=1 cargo test --test golden for metaheuristics
+                 and experiments) and show which changed; commit a regenerate on its own with before/after figures
   bench [NAME]   run the criterion benches (all, or the bench target NAME) and print the medians
   run-default    run the README's main job: reproduce --quick (every study, figure, table and the report)
   reproduce [--quick|--full] [--only fig3,fig4,table1,fig5,fig6,fig7,fig8,table2,fig9,sensitivity,robustness,tuning-variance]
@@ -101,6 +106,7 @@ fn ci(root: &Path) -> Result<()> {
         ],
     )?;
     cargo(root, &["test", "--workspace", "--locked"])?;
+    portable_pass(root)?;
     slurm::slurm_test(root, true)?;
     let out = root.join("out/ci-reproduce");
     let s = |a: &str| a.to_string();
@@ -113,6 +119,30 @@ fn ci(root: &Path) -> Result<()> {
             root.join("out/ci-browser-check").display().to_string(),
         ],
     )
+}
+
+/// The crates whose results go through the run-time AVX2 dispatch of `metaheuristics`
+/// (it and its dependents): CI tests them a second time on the portable path.
+const DISPATCH_DEPENDENT: [&str; 4] = ["metaheuristics", "baselines", "experiments", "auvlab"];
+
+/// `AUVLAB_PORTABLE=1 cargo test --locked -p …` over [`DISPATCH_DEPENDENT`]: the suite on
+/// the portable code path (the first pass ran the AVX2 kernels where the CPU has them).
+fn portable_pass(root: &Path) -> Result<()> {
+    let mut args = vec!["test", "--locked"];
+    for p in DISPATCH_DEPENDENT {
+        args.extend(["-p", p]);
+    }
+    eprintln!("$ AUVLAB_PORTABLE=1 cargo {}", args.join(" "));
+    let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+        .args(&args)
+        .env("AUVLAB_PORTABLE", "1")
+        .current_dir(root)
+        .status()
+        .context("cannot start cargo test")?;
+    if !status.success() {
+        bail!("the portable-path tests failed ({status})");
+    }
+    Ok(())
 }
 
 fn bench(root: &Path, name: Option<&str>) -> Result<()> {

@@ -22,9 +22,24 @@
 //! rounded values as the portable code. Tests compare both paths bit for bit
 //! (`rng::tests::avx2_path_equals_portable`, `goa::tests::lockstep_equals_pairwise`).
 
-/// Whether this CPU has AVX2 (always `false` off x86-64).
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Whether the AVX2 kernels run: this CPU has AVX2 and the portable path is not forced
+/// (always `false` off x86-64).
+///
+/// The portable path is forced for the whole process by the environment variable
+/// `AUVLAB_PORTABLE=1` (read once, at the first call), and at run time by
+/// [`force_portable`]. Results do not depend on which path runs (above); CI runs the
+/// test suite both ways (`docs/testing.md`).
 #[inline]
 pub fn avx2_available() -> bool {
+    !FORCED_PORTABLE.load(Ordering::Relaxed) && !portable_env() && cpu_has_avx2()
+}
+
+/// Whether this CPU has AVX2, whatever the switches say (always `false` off x86-64).
+#[inline]
+pub fn cpu_has_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx2")
@@ -33,4 +48,22 @@ pub fn avx2_available() -> bool {
     {
         false
     }
+}
+
+/// Forces the portable code path in this process (`true`) or restores the run-time
+/// dispatch (`false`). For tests that run both paths in one process (the golden tests);
+/// a forced path applies to every thread, so such tests must not run beside tests that
+/// compare the two paths through the dispatch.
+#[doc(hidden)]
+pub fn force_portable(on: bool) {
+    FORCED_PORTABLE.store(on, Ordering::Relaxed);
+}
+
+static FORCED_PORTABLE: AtomicBool = AtomicBool::new(false);
+
+/// `AUVLAB_PORTABLE=1` in the environment, read once.
+#[inline]
+fn portable_env() -> bool {
+    static PORTABLE: OnceLock<bool> = OnceLock::new();
+    *PORTABLE.get_or_init(|| std::env::var_os("AUVLAB_PORTABLE").is_some_and(|v| v == "1"))
 }

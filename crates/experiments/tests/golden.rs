@@ -1,0 +1,318 @@
+//! Golden closed-loop results on the paper case (paper eqs. (59)–(61)) with the `paper`
+//! disturbances:
+//!
+//! * the tuned defaults' costs (paper eq. (58)): the embedded ANS (IGWO-tuned) and ANFSGA
+//!   (GA-tuned) parameters evaluated on the cases recorded in their files, exactly as
+//!   `tests/tuned_defaults.rs` does, but pinned to the bit (that test allows 10⁻⁹ relative);
+//! * closed-loop traces of ANS, ANFSGA, ANFSMC, CTC and QPSO-MPC (a short run) for one seed:
+//!   η, ν and τ at fixed sample times, a hash of the whole trace and the cost.
+//!
+//! The values are in `tests/golden/{tuned_defaults,traces}.txt`. Each is computed with the
+//! run-time dispatch as this CPU allows and again with the portable code forced
+//! ([`metaheuristics::simd::force_portable`]: QPSO-MPC's swarm and every tuning run go
+//! through the optimiser's kernels); both must give the file's bits. If a move is intended,
+//! regenerate with `cargo xtask bless` in a commit of its own with the before/after figures.
+
+use disturbances::Preset;
+use experiments::{Case, Protocol, TraceRecorder};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// The seed of the traces' disturbance realisation (and of QPSO-MPC's swarm).
+const TRACE_SEED: u64 = 7;
+/// The traced controllers and their run length (s; `None`: the case's full 20 s).
+const TRACED: [(&str, Option<f64>); 5] = [
+    ("ans", None),
+    ("anfsga", None),
+    ("anfsmc", None),
+    ("ctc", None),
+    ("qpso-mpc", Some(1.0)),
+];
+/// The sample times (s) whose η, ν, τ are pinned (those within the run).
+const SAMPLE_TIMES: [f64; 8] = [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 15.0, 20.0];
+
+/// The case recorded in a tuned-defaults file, one per seed (as `tests/tuned_defaults.rs`).
+fn recorded_cases(text: &str) -> Vec<(u64, Case)> {
+    let t: toml::Table = toml::from_str(text).unwrap();
+    let s = &t["settings"];
+    let preset: Option<Preset> = match s["disturbances"].as_str().unwrap() {
+        "none" => None,
+        p => Some(p.parse().unwrap()),
+    };
+    let seeds: Vec<u64> = match s.get("seeds") {
+        Some(v) => v
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|k| k.as_integer().unwrap() as u64)
+            .collect(),
+        None => vec![s["seed"].as_integer().unwrap() as u64],
+    };
+    let mut protocol = Protocol::default();
+    if let Some(v) = s.get("prefilter") {
+        protocol.prefilter = v.as_float().unwrap();
+    }
+    if let Some(v) = s.get("start") {
+        protocol.start = v.as_str().unwrap().parse().unwrap();
+    }
+    if let Some(v) = s.get("mp") {
+        protocol.mp = v.as_str().unwrap().parse().unwrap();
+    }
+    if let Some(v) = s.get("control_period") {
+        protocol.control_period = Some(v.as_float().unwrap());
+    }
+    let trajectory = s["trajectory"].as_str().unwrap();
+    seeds
+        .into_iter()
+        .map(|seed| {
+            let case = Case::standard_with(trajectory, preset, seed, &protocol).unwrap();
+            (seed, case)
+        })
+        .collect()
+}
+
+fn tuned_defaults() -> Vec<Line> {
+    let mut out = Vec::new();
+    for (controller, text) in [
+        ("ans", smc_controller::params::TUNED_TOML),
+        ("anfsga", baselines::anfsga::TUNED_TOML),
+    ] {
+        let cases = recorded_cases(text);
+        let mut sum = 0.0;
+        for (seed, case) in &cases {
+            let r = case.evaluate(controller, None).unwrap();
+            out.push(Line::float(
+                format!("{controller}/seed{seed}/cost"),
+                r.cost(),
+            ));
+            sum += r.cost();
+        }
+        out.push(Line::float(
+            format!("{controller}/mean_cost"),
+            sum / cases.len() as f64,
+        ));
+    }
+    out
+}
+
+/// FNV-1a (64-bit) over the bits of `values`, continuing from `h`.
+fn fnv1a(mut h: u64, values: impl IntoIterator<Item = f64>) -> u64 {
+    for v in values {
+        for b in v.to_bits().to_le_bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    h
+}
+
+fn traces() -> Vec<Line> {
+    let mut out = Vec::new();
+    for (controller, duration) in TRACED {
+        let mut case = Case::standard("paper", Some(Preset::Paper), TRACE_SEED).unwrap();
+        if let Some(d) = duration {
+            case.settings.duration = d;
+        }
+        let mut c = case.controller(controller, None).unwrap();
+        let mut trace = TraceRecorder::default();
+        let r = case.run(c.as_mut(), &mut trace).unwrap();
+        let step = case.settings.step;
+        for t in SAMPLE_TIMES
+            .into_iter()
+            .filter(|t| *t <= case.settings.duration)
+        {
+            let row = &trace.rows[(t / step).round() as usize];
+            assert!(
+                (row.t - t).abs() < 1e-9,
+                "{controller}: sample at {}",
+                row.t
+            );
+            for (name, v) in [
+                ("eta", row.state.eta),
+                ("nu", row.state.nu),
+                ("tau", row.tau),
+            ] {
+                for (k, x) in v.iter().enumerate() {
+                    out.push(Line::float(format!("{controller}/t{t}/{name}[{k}]"), *x));
+                }
+            }
+        }
+        let h = trace.rows.iter().fold(0xcbf2_9ce4_8422_2325, |h, row| {
+            let values = row
+                .state
+                .eta
+                .iter()
+                .chain(row.state.nu.iter())
+                .chain(row.tau.iter());
+            fnv1a(h, values.copied())
+        });
+        out.push(Line::int(
+            format!("{controller}/trace_fnv1a_rows{}", trace.rows.len()),
+            h,
+        ));
+        out.push(Line::float(format!("{controller}/cost"), r.cost()));
+    }
+    out
+}
+
+/// The golden tests toggle a process-wide switch: one at a time.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+#[test]
+fn tuned_defaults_costs_match_the_golden_file_on_both_code_paths() {
+    let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let header = "Golden costs of the embedded tuned defaults (crates/experiments/tests/golden.rs):                   paper eq. (58) of the ANS (IGWO) and ANFSGA (GA) defaults on the cases their                   files record. Columns: key, f64 bits in hex, readable decimal. Regenerate with                   `cargo xtask bless` (its own commit, with before/after figures).";
+    check_both_paths(
+        &golden_dir().join("tuned_defaults.txt"),
+        header,
+        tuned_defaults,
+    );
+}
+
+#[test]
+fn closed_loop_traces_match_the_golden_file_on_both_code_paths() {
+    let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let header = format!(
+        "Golden closed-loop traces (crates/experiments/tests/golden.rs): paper case, paper          disturbances, seed {TRACE_SEED}; eta, nu, tau at t = {SAMPLE_TIMES:?} s, a hash of          every row and the cost (paper eq. (58)); qpso-mpc runs 1 s. Columns: key, f64 bits          (or integer) in hex, readable decimal. Regenerate with `cargo xtask bless` (its own          commit, with before/after figures)."
+    );
+    check_both_paths(&golden_dir().join("traces.txt"), &header, traces);
+}
+
+// ---- golden-file support (the same format as crates/metaheuristics/tests/golden.rs) ----
+
+/// One pinned value: a key, its exact bits in hex and a readable decimal.
+struct Line {
+    key: String,
+    bits: u64,
+    shown: String,
+}
+
+impl Line {
+    fn float(key: String, v: f64) -> Self {
+        Self {
+            key,
+            bits: v.to_bits(),
+            shown: format!("{v:?}"),
+        }
+    }
+
+    fn int(key: String, v: u64) -> Self {
+        Self {
+            key,
+            bits: v,
+            shown: v.to_string(),
+        }
+    }
+}
+
+fn golden_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+fn render(header: &str, lines: &[Line]) -> String {
+    let mut s = String::new();
+    // The header's words wrapped at 90 columns.
+    let mut line = String::from("#");
+    for w in header.split_whitespace() {
+        if line.len() + 1 + w.len() > 90 {
+            let _ = writeln!(s, "{line}");
+            line = String::from("#");
+        }
+        line.push(' ');
+        line.push_str(w);
+    }
+    let _ = writeln!(s, "{line}");
+    for l in lines {
+        let _ = writeln!(s, "{} {:016x} {}", l.key, l.bits, l.shown);
+    }
+    s
+}
+
+/// `(key, bits, decimal)` of every non-comment line.
+fn parse(text: &str) -> Vec<(String, u64, String)> {
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| {
+            let mut it = l.splitn(3, ' ');
+            let key = it.next().unwrap_or_default().to_string();
+            let bits = u64::from_str_radix(it.next().unwrap_or_default(), 16)
+                .unwrap_or_else(|e| panic!("golden line {l:?}: {e}"));
+            (key, bits, it.next().unwrap_or_default().to_string())
+        })
+        .collect()
+}
+
+/// The differences between the golden file and `now`, one line each (empty: identical).
+fn differences(golden: &str, now: &[Line]) -> Vec<String> {
+    let old = parse(golden);
+    let mut d = Vec::new();
+    if old.len() != now.len() {
+        d.push(format!(
+            "the file has {} values, this run {}",
+            old.len(),
+            now.len()
+        ));
+    }
+    for ((key, bits, shown), l) in old.iter().zip(now) {
+        if *key != l.key {
+            d.push(format!("key {key:?} in the file, {:?} now", l.key));
+        } else if *bits != l.bits {
+            d.push(format!(
+                "{key}: golden {shown} ({bits:016x}), now {} ({:016x})",
+                l.shown, l.bits
+            ));
+        }
+    }
+    d
+}
+
+/// Restores the dispatch when dropped (also when a comparison panics).
+struct PortableGuard;
+
+impl Drop for PortableGuard {
+    fn drop(&mut self) {
+        metaheuristics::simd::force_portable(false);
+    }
+}
+
+/// Compares `compute()` with the golden file at `path` on the dispatched code path and on
+/// the forced portable one; with `AUVLAB_BLESS=1` rewrites the file instead (and still
+/// requires the two paths to agree).
+fn check_both_paths(path: &std::path::Path, header: &str, compute: impl Fn() -> Vec<Line>) {
+    let dispatched = compute();
+    let portable = {
+        let _guard = PortableGuard;
+        metaheuristics::simd::force_portable(true);
+        compute()
+    };
+    if !metaheuristics::simd::cpu_has_avx2() {
+        eprintln!("note: this CPU has no AVX2: both passes ran the portable code");
+    }
+    let bless = std::env::var_os("AUVLAB_BLESS").is_some_and(|v| v == "1");
+    if bless {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, render(header, &dispatched)).unwrap();
+        eprintln!("blessed {}", path.display());
+    }
+    let golden = std::fs::read_to_string(path).unwrap_or_else(|e| {
+        panic!(
+            "cannot read {}: {e}; generate it with `cargo xtask bless`",
+            path.display()
+        )
+    });
+    for (label, lines) in [
+        ("dispatched (AVX2 where available)", &dispatched),
+        ("portable", &portable),
+    ] {
+        let d = differences(&golden, lines);
+        assert!(
+            d.is_empty(),
+            "{} values of {} moved on the {label} code path:\n  {}\nIf the change is intended, \
+             regenerate the golden files with `cargo xtask bless` in a commit of its own that \
+             gives the before/after figures.",
+            d.len(),
+            path.display(),
+            d.iter().take(30).cloned().collect::<Vec<_>>().join("\n  ")
+        );
+    }
+}
