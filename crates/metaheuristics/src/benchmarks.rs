@@ -77,27 +77,13 @@ impl Function {
         }
     }
 
-    /// Value at `z` (unshifted coordinates).
-    ///
-    /// Runs compiled for AVX2 when the CPU has it ([`crate::simd`]: the same value bit for
-    /// bit, twice the vector width for the polynomial kernels).
-    #[inline]
-    pub fn eval(self, z: &[f64]) -> f64 {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::avx2_available() {
-            // SAFETY: `eval_avx2`'s only precondition is AVX2 support, checked on the line
-            // above; its body is safe code.
-            #[allow(unsafe_code)]
-            return unsafe { self.eval_avx2(z) };
-        }
-        self.eval_portable(z)
-    }
-
-    /// [`Function::eval_portable`] compiled with AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn eval_avx2(self, z: &[f64]) -> f64 {
-        self.eval_portable(z)
+    crate::simd::avx2_dispatch! {
+        /// Value at `z` (unshifted coordinates).
+        ///
+        /// Runs compiled for AVX2 when the CPU has it ([`crate::simd`]: the same value bit
+        /// for bit, twice the vector width for the polynomial kernels).
+        #[inline]
+        pub fn eval(self, z: &[f64]) -> f64 => eval_avx2, eval_portable;
     }
 
     /// [`Function::eval`] for any CPU.
@@ -457,6 +443,35 @@ impl Problem for Benchmark {
 mod tests {
     use super::*;
 
+    /// `Function::eval` through the AVX2 build (when this CPU has it) and the portable one
+    /// give the same bits for every function, for lengths around the lane and block sizes
+    /// and for arguments outside the fast cosine's range.
+    #[test]
+    fn avx2_eval_equals_portable() {
+        if !crate::simd::avx2_available() {
+            eprintln!(
+                "note: avx2_eval_equals_portable skipped: the AVX2 path is not active here \
+                 (no AVX2, or AUVLAB_PORTABLE=1)"
+            );
+            return;
+        }
+        let mut r = crate::rng::Rng::seed_from_u64(21);
+        for f in Function::ALL {
+            for len in [1usize, 2, 3, 7, 8, 9, 31, 32, 33, 64, 100] {
+                for scale in [1.0, 1e7] {
+                    let b = f.bound() * scale;
+                    let z: Vec<f64> = (0..len).map(|_| r.range(-b, b)).collect();
+                    assert_eq!(
+                        f.eval(&z).to_bits(),
+                        f.eval_portable(&z).to_bits(),
+                        "{} len {len} scale {scale}",
+                        f.name()
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn cos_2pi_accuracy() {
         let mut worst: f64 = 0.0;
@@ -522,7 +537,7 @@ mod tests {
 
     #[test]
     fn instances_are_fixed() {
-        // The shift of 30-D shifted-sphere used by the peer comparison (docs §5).
+        // The shift of 30-D shifted-sphere used by the peer comparison (`docs/metaheuristics.md` §5).
         let b = Benchmark::by_name("shifted-sphere", 30).unwrap();
         let o = b.optimum_position();
         assert_eq!(o.len(), 30);

@@ -125,29 +125,12 @@ impl Rng {
         }
     }
 
-    /// Generates the next 32 words into the buffer: four steps of lane 0, then of lane 1,
-    /// … (each lane's state stays in registers for its four steps); the AVX2 build when
-    /// the CPU has it ([`crate::simd`]; the same words bit for bit).
-    #[inline(never)]
-    fn refill(&mut self) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::avx2_available() {
-            // SAFETY: `refill_avx2`'s only precondition is AVX2 support, checked on the
-            // line above; its body is safe code.
-            #[allow(unsafe_code)]
-            unsafe {
-                self.refill_avx2();
-            }
-            return;
-        }
-        self.refill_portable();
-    }
-
-    /// [`Rng::refill_portable`] compiled with AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn refill_avx2(&mut self) {
-        self.refill_portable();
+    crate::simd::avx2_dispatch! {
+        /// Generates the next 32 words into the buffer: four steps of lane 0, then of lane
+        /// 1, … (each lane's state stays in registers for its four steps); the AVX2 build
+        /// when the CPU has it ([`crate::simd`]; the same words bit for bit).
+        #[inline(never)]
+        fn refill(&mut self) => refill_avx2, refill_portable;
     }
 
     #[inline(always)]
@@ -210,32 +193,15 @@ impl Rng {
         }
     }
 
-    /// Fills `out` with uniforms on `[0, 1)` (the values `out.len()` calls of
-    /// [`Rng::uniform`] would give).
-    ///
-    /// On x86-64 CPUs with AVX2 (detected at run time, [`crate::simd::avx2_available`]) the
-    /// same code runs compiled for AVX2: four 64-bit lanes per vector operation instead of
-    /// two, the same words and values bit for bit.
-    #[inline]
-    pub fn fill_uniform(&mut self, out: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::avx2_available() {
-            // SAFETY: `fill_uniform_avx2`'s only precondition is AVX2 support, checked on
-            // the line above; its body is safe code.
-            #[allow(unsafe_code)]
-            unsafe {
-                self.fill_uniform_avx2(out);
-            }
-            return;
-        }
-        self.fill_uniform_portable(out);
-    }
-
-    /// [`Rng::fill_uniform_portable`] compiled with AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn fill_uniform_avx2(&mut self, out: &mut [f64]) {
-        self.fill_uniform_portable(out);
+    crate::simd::avx2_dispatch! {
+        /// Fills `out` with uniforms on `[0, 1)` (the values `out.len()` calls of
+        /// [`Rng::uniform`] would give).
+        ///
+        /// On x86-64 CPUs with AVX2 (detected at run time, [`crate::simd::avx2_available`])
+        /// the same code runs compiled for AVX2: four 64-bit lanes per vector operation
+        /// instead of two, the same words and values bit for bit.
+        #[inline]
+        pub fn fill_uniform(&mut self, out: &mut [f64]) => fill_uniform_avx2, fill_uniform_portable;
     }
 
     /// The bulk fill for any CPU (the reference the AVX2 build must equal).
@@ -359,10 +325,16 @@ mod tests {
     }
 
     /// The AVX2 build of the generator (used when this CPU has AVX2) and the portable one
-    /// give the same words and uniforms. (On a CPU without AVX2 both calls run the
-    /// portable code and the test only checks it against itself.)
+    /// give the same words and uniforms, in the bulk fill and in the refill.
     #[test]
     fn avx2_path_equals_portable() {
+        if !crate::simd::avx2_available() {
+            eprintln!(
+                "note: avx2_path_equals_portable skipped: the AVX2 path is not active here \
+                 (no AVX2, or AUVLAB_PORTABLE=1)"
+            );
+            return;
+        }
         for seed in [0, 1, 77] {
             let mut a = Rng::seed_from_u64(seed);
             let mut b = a.clone();

@@ -118,51 +118,26 @@ impl Leaders {
     }
 }
 
-/// The GWO position update (Mirjalili et al. 2014, eqs. 3.1–3.7) of every wolf of `pop`
-/// into `out`: `Y = (Σ_{L∈{α,β,δ}} X_L − A_L ⊙ |C_L ⊙ X_L − X|) / 3`, with
-/// `A_L = a(2r−1)`, `C_L = 2r` (independent per leader and dimension). No bound repair.
-///
-/// The `6 N D` uniforms are drawn in one [`Rng::fill_uniform`] call into `rand` (wolf `i`
-/// uses the block `rand[6Di .. 6D(i+1)]`: `r_A` then `r_C` for α, β, δ in turn), so the
-/// update loop itself is branch-free and vectorisable.
-///
-/// Runs compiled for AVX2 when the CPU has it ([`crate::simd`]; the same values bit for
-/// bit).
-pub(crate) fn gwo_move(
-    pop: &Population,
-    leaders: &Leaders,
-    a: f64,
-    rng: &mut Rng,
-    rand: &mut Vec<f64>,
-    out: &mut [f64],
-    clip: Option<&Bounds>,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::simd::avx2_available() {
-        // SAFETY: `gwo_move_avx2`'s only precondition is AVX2 support, checked on the line
-        // above; its body is safe code.
-        #[allow(unsafe_code)]
-        unsafe {
-            gwo_move_avx2(pop, leaders, a, rng, rand, out, clip);
-        }
-        return;
-    }
-    gwo_move_portable(pop, leaders, a, rng, rand, out, clip);
-}
-
-/// [`gwo_move_portable`] compiled with AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn gwo_move_avx2(
-    pop: &Population,
-    leaders: &Leaders,
-    a: f64,
-    rng: &mut Rng,
-    rand: &mut Vec<f64>,
-    out: &mut [f64],
-    clip: Option<&Bounds>,
-) {
-    gwo_move_portable(pop, leaders, a, rng, rand, out, clip);
+crate::simd::avx2_dispatch! {
+    /// The GWO position update (Mirjalili et al. 2014, eqs. 3.1–3.7) of every wolf of `pop`
+    /// into `out`: `Y = (Σ_{L∈{α,β,δ}} X_L − A_L ⊙ |C_L ⊙ X_L − X|) / 3`, with
+    /// `A_L = a(2r−1)`, `C_L = 2r` (independent per leader and dimension). No bound repair.
+    ///
+    /// The `6 N D` uniforms are drawn in one [`Rng::fill_uniform`] call into `rand` (wolf `i`
+    /// uses the block `rand[6Di .. 6D(i+1)]`: `r_A` then `r_C` for α, β, δ in turn), so the
+    /// update loop itself is branch-free and vectorisable.
+    ///
+    /// Runs compiled for AVX2 when the CPU has it ([`crate::simd`]; the same values bit for
+    /// bit).
+    pub(crate) fn gwo_move(
+        pop: &Population,
+        leaders: &Leaders,
+        a: f64,
+        rng: &mut Rng,
+        rand: &mut Vec<f64>,
+        out: &mut [f64],
+        clip: Option<&Bounds>,
+    ) => gwo_move_avx2, gwo_move_portable;
 }
 
 /// [`gwo_move`] for any CPU.
@@ -424,7 +399,7 @@ fn offer_candidates(s: &mut GwoState, mode: LeaderMode) {
 /// **Reconstruction** of the seed paper's IGWO, the hybrid grey wolf optimiser with
 /// simulated annealing HGWO-SA of Hasan & Abbas 2020 (TELKOMNIKA 18(6):3173–3183, the
 /// paper's ref. [10]). The exact coupling of that paper is not available; this is the
-/// documented assumption of `docs/metaheuristics.md` §3.1:
+/// documented assumption of `docs/metaheuristics.md` §2.2:
 ///
 /// * candidates are built exactly as in canonical GWO (`a = 2(1 − t/T)`, clip);
 /// * a candidate replaces its wolf by a Metropolis test: always if `Δ = f(Y) − f(X) ≤ 0`,
@@ -550,6 +525,71 @@ impl Solver for HgwoSa {
                 s.pop.f[i] = s.cand_f[i];
                 s.pop.x[i * d..(i + 1) * d].copy_from_slice(&s.cand[i * d..(i + 1) * d]);
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The AVX2 build of the GWO move and the portable one give the same candidates and
+    /// leave the generator in the same state, with and without clipping, for dimensions
+    /// with and without a partial vector at the end.
+    #[test]
+    fn avx2_move_equals_portable() {
+        if !crate::simd::avx2_available() {
+            eprintln!(
+                "note: avx2_move_equals_portable skipped: the AVX2 path is not active here \
+                 (no AVX2, or AUVLAB_PORTABLE=1)"
+            );
+            return;
+        }
+        let mut r = Rng::seed_from_u64(17);
+        for (n, d) in [(5, 1), (7, 3), (12, 8), (25, 30)] {
+            let mut pop = Population::zeros(n, d);
+            for v in pop.x.iter_mut() {
+                *v = r.range(-9.0, 9.0);
+            }
+            for v in pop.f.iter_mut() {
+                *v = r.range(0.0, 5.0);
+            }
+            let mut leaders = Leaders::empty(d);
+            leaders.set_from_top3(&pop, &mut Vec::new());
+            let b = Bounds::uniform(d, -5.0, 5.0).unwrap();
+            for clip in [None, Some(&b)] {
+                let (mut rng_a, mut rng_p) = (r.clone(), r.clone());
+                let (mut rand_a, mut rand_p) = (Vec::new(), Vec::new());
+                let (mut out_a, mut out_p) = (vec![0.0; n * d], vec![0.0; n * d]);
+                gwo_move(
+                    &pop,
+                    &leaders,
+                    1.3,
+                    &mut rng_a,
+                    &mut rand_a,
+                    &mut out_a,
+                    clip,
+                );
+                gwo_move_portable(
+                    &pop,
+                    &leaders,
+                    1.3,
+                    &mut rng_p,
+                    &mut rand_p,
+                    &mut out_p,
+                    clip,
+                );
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&out_a),
+                    bits(&out_p),
+                    "n {n} d {d} clip {}",
+                    clip.is_some()
+                );
+                assert_eq!(rng_a, rng_p);
+                assert!(out_a.iter().any(|v| *v != 0.0));
+            }
+            let _ = r.next_u64();
         }
     }
 }

@@ -1,116 +1,25 @@
-//! Grasshopper optimisation algorithm (Saremi, Mirjalili & Lewis 2017).
+//! GOA's O(N²D) social term as a fast kernel, bit for bit the plain pair loop.
+//!
+//! [`social_sums`] computes, for every grasshopper `i` and coordinate `k`,
+//! `S_ik = Σ_{j≠i} c (u_k − l_k)/2 · s(2 + d_ij mod 2) · (x_jk − x_ik)/d_ij`, the sum inside
+//! Saremi et al.'s eq. (2.7) ([`super::Goa`]). It is the plain loop over the pairs `i < j`
+//! (each pair once: `s` is symmetric, the unit vector antisymmetric), restructured for
+//! speed with every floating-point operation kept in its order:
+//!
+//! * positions are transposed to `D × N`, so the pair loops run over contiguous agents;
+//! * per block of coordinates (a pair of coordinates, or all `D`; [`super::GoaDistance`])
+//!   the squared distances of all `N(N−1)/2` pairs are summed first, then their forces
+//!   `s(2 + r mod 2)/(r + ε)` in one pass: `s` by the degree-24 Chebyshev interpolant
+//!   [`ForceTable`] evaluated by Clenshaw's recurrence for 16 pairs side by side (no `exp`
+//!   in the O(N²) loop; the AVX2 build when the CPU has it), `r mod 2` by the branch-free
+//!   [`mod2`];
+//! * the terms are accumulated by [`social_terms`], up to four coordinates and two rows
+//!   side by side, in the plain loop's order per coordinate.
+//!
+//! The tests pin each piece bit for bit to its plain form, and the whole to the plain pair
+//! loop with the same table.
 
-use crate::core::{Best, Context, Population, Solver, SolverState};
-use crate::error::{Error, Result};
-use serde::{Deserialize, Serialize};
-
-/// How GOA measures the distance between two grasshoppers.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum GoaDistance {
-    /// As the authors' MATLAB code: coordinates in consecutive pairs `(d, d+1)`, each pair
-    /// with its own 2-D distance and unit vector (an odd last coordinate forms a 1-D
-    /// block instead of the code's padded dummy coordinate).
-    #[default]
-    Blocks2,
-    /// Euclidean distance over all `D` coordinates (the paper's eq. 2.7; mealpy).
-    Full,
-}
-
-/// Grasshopper Optimisation Algorithm, Saremi, Mirjalili & Lewis 2017 (Adv. Eng. Softw.
-/// 105:30–47), eq. 2.7:
-/// `Y_i = c · Σ_{j≠i} c (u − l)/2 · s(2 + d_ij mod 2) · (x_j − x_i)/d_ij + T̂`,
-/// `s(r) = f e^{−r/ℓ} − e^{−r}`, `c = c_max − t (c_max − c_min)/T`, target `T̂` = best so
-/// far; clip; always replace (synchronous).
-///
-/// Defaults as the authors' code: `c_max = 1`, `c_min = 4e−5`, `f = 0.5`, `ℓ = 1.5`,
-/// [`GoaDistance::Blocks2`]. mealpy's `OriginalGOA` = `Full`, `gaussian = true`,
-/// `greedy = true`, `c_max = 2`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Goa {
-    /// `c` at the start.
-    pub c_max: f64,
-    /// `c` at the last iteration.
-    pub c_min: f64,
-    /// Attraction intensity `f`.
-    pub f: f64,
-    /// Attractive length scale `ℓ`.
-    pub l: f64,
-    /// Distance mode.
-    pub distance: GoaDistance,
-    /// Multiply the social term componentwise by `N(0,1)` draws (mealpy). Default `false`.
-    pub gaussian: bool,
-    /// Replace a grasshopper only by a better candidate (mealpy). Default `false`.
-    pub greedy: bool,
-}
-
-impl Default for Goa {
-    fn default() -> Self {
-        Self {
-            c_max: 1.0,
-            c_min: 4e-5,
-            f: 0.5,
-            l: 1.5,
-            distance: GoaDistance::Blocks2,
-            gaussian: false,
-            greedy: false,
-        }
-    }
-}
-
-impl Goa {
-    /// mealpy 3.0.3's `OriginalGOA`: distance over all coordinates, an extra `N(0,1)`
-    /// factor per component of the social term, greedy replacement, `c_max = 2`.
-    pub fn mealpy() -> Self {
-        Self {
-            c_max: 2.0,
-            distance: GoaDistance::Full,
-            gaussian: true,
-            greedy: true,
-            ..Self::default()
-        }
-    }
-}
-
-/// State of [`Goa`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GoaState {
-    /// Current grasshoppers.
-    pub pop: Population,
-    /// Target (best so far).
-    pub best: Best,
-    /// `c` of the last iteration.
-    pub c: f64,
-    social: Vec<f64>,
-    cand: Vec<f64>,
-    cand_f: Vec<f64>,
-    /// Scratch: positions transposed (`D × N`), pair distances and forces.
-    xt: Vec<f64>,
-    dist: Vec<f64>,
-    force: Vec<f64>,
-    /// Chebyshev coefficients of `s(2 + m)` (empty: evaluate `s` exactly).
-    cheb: Vec<f64>,
-}
-
-impl SolverState for GoaState {
-    fn best_position(&self) -> &[f64] {
-        &self.best.x
-    }
-    fn best_cost(&self) -> f64 {
-        self.best.f
-    }
-    fn population(&self) -> &Population {
-        &self.pop
-    }
-}
-
-impl Goa {
-    /// The social force `s(r) = f e^{−r/ℓ} − e^{−r}` (eq. 2.3).
-    #[inline]
-    pub fn s(&self, r: f64) -> f64 {
-        self.f * (-r / self.l).exp() - (-r).exp()
-    }
-}
+use super::{Goa, GoaState};
 
 /// Degree of the Chebyshev interpolant of `m ↦ s(2 + m)` on `[0, 2]`.
 const CHEB_DEGREE: usize = 24;
@@ -123,12 +32,14 @@ const CHEB_DEGREE: usize = 24;
 /// points and returns `None` (exact evaluation with `exp`) if the error exceeds
 /// `10⁻¹⁴ (f e^{−2/ℓ} + e^{−2})`, the size of the two terms `s` is the difference of.
 /// Measured: 4.9·10⁻¹⁷ for the defaults (`f = ½, ℓ = 1.5`), 4·10⁻¹⁶ for `ℓ = ½`.
-struct ForceTable {
-    c: [f64; CHEB_DEGREE + 1],
+pub(super) struct ForceTable {
+    /// The Chebyshev coefficients `c_0 … c_24`.
+    pub(super) c: [f64; CHEB_DEGREE + 1],
 }
 
 impl ForceTable {
-    fn new(goa: &Goa) -> Option<Self> {
+    /// The interpolant of `goa`'s force, or `None` if it is not accurate to the bound above.
+    pub(super) fn new(goa: &Goa) -> Option<Self> {
         const K: usize = CHEB_DEGREE + 1;
         let nodes: Vec<f64> = (0..K)
             .map(|j| (std::f64::consts::PI * (j as f64 + 0.5) / K as f64).cos())
@@ -156,38 +67,24 @@ impl ForceTable {
         (err.is_finite() && err <= 1e-14 * scale).then_some(table)
     }
 
-    fn from_coefficients(c: &[f64]) -> Option<Self> {
+    /// The table with coefficients `c` (`None` unless there are exactly 25).
+    pub(super) fn from_coefficients(c: &[f64]) -> Option<Self> {
         Some(Self {
             c: c.try_into().ok()?,
         })
     }
 
-    /// `force[p] = s(2 + (r mod 2)) / (r + ε)` with `r = √dist2[p]`, for every `p`: the
-    /// same operations as [`ForceTable::eval`] element by element, run in register blocks
-    /// of 16 pairs (16 independent Clenshaw chains side by side). `dist2` is overwritten
-    /// with the distances `r`.
-    ///
-    /// Runs compiled for AVX2 when the CPU has it ([`crate::simd`]; the same values bit for
-    /// bit).
-    fn eval_lockstep(&self, dist2: &mut [f64], force: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::avx2_available() {
-            // SAFETY: `eval_lockstep_avx2`'s only precondition is AVX2 support, checked on
-            // the line above; its body is safe code.
-            #[allow(unsafe_code)]
-            unsafe {
-                self.eval_lockstep_avx2(dist2, force);
-            }
-            return;
-        }
-        self.eval_lockstep_portable(dist2, force);
-    }
-
-    /// [`ForceTable::eval_lockstep_portable`] compiled with AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn eval_lockstep_avx2(&self, dist2: &mut [f64], force: &mut [f64]) {
-        self.eval_lockstep_portable(dist2, force);
+    crate::simd::avx2_dispatch! {
+        /// `force[p] = s(2 + (r mod 2)) / (r + ε)` with `r = √dist2[p]`, for every `p`: the
+        /// same operations as [`ForceTable::eval`] element by element, run in register blocks
+        /// of 16 pairs (16 independent Clenshaw chains side by side). `dist2` is overwritten
+        /// with the distances `r`.
+        ///
+        ///
+        /// Runs compiled for AVX2 when the CPU has it ([`crate::simd`]; the same values bit
+        /// for bit).
+        pub(super) fn eval_lockstep(&self, dist2: &mut [f64], force: &mut [f64])
+            => eval_lockstep_avx2, eval_lockstep_portable;
     }
 
     /// [`ForceTable::eval_lockstep`] for any CPU.
@@ -239,7 +136,7 @@ impl ForceTable {
 
     /// `s(2 + m)`, `m ∈ [0, 2]`.
     #[inline(always)]
-    fn eval(&self, m: f64) -> f64 {
+    pub(super) fn eval(&self, m: f64) -> f64 {
         let t = m - 1.0;
         let t2 = 2.0 * t;
         let (mut b1, mut b2) = (0.0, 0.0);
@@ -252,11 +149,89 @@ impl ForceTable {
     }
 }
 
+/// The social sums of eq. (2.7) for the population of `s` into `s.social` (transposed:
+/// `social[k·N + i]`), with `c` the iteration's coefficient, `lo`, `hi` the box and
+/// `block` the number of consecutive coordinates that share one distance. Uses the
+/// Chebyshev table `s.cheb` when there is one, else `goa.s` with `exp`.
+///
+/// Per coordinate, the order of operations is that of the plain loop: for `i = 0, 1, …`
+/// and `j = i+1, …`, `term = c (u − l)/2 · f_ij · (x_j − x_i)` is subtracted from `S_j` and
+/// added to a running sum of row `i`, which joins `S_i` after the row.
+pub(super) fn social_sums(
+    goa: &Goa,
+    s: &mut GoaState,
+    c: f64,
+    lo: &[f64],
+    hi: &[f64],
+    block: usize,
+) {
+    let (n, d) = (s.pop.n, s.pop.d);
+    for (j, row) in s.pop.x.chunks_exact(d).enumerate() {
+        for (k, &v) in row.iter().enumerate() {
+            s.xt[k * n + j] = v;
+        }
+    }
+    s.social.fill(0.0);
+    let table = ForceTable::from_coefficients(&s.cheb);
+    let pairs = n * n.saturating_sub(1) / 2;
+    for v in [&mut s.dist, &mut s.force] {
+        v.resize(pairs, 0.0);
+    }
+    let mut k0 = 0;
+    while k0 < d {
+        let k1 = (k0 + block).min(d);
+        let dist = &mut s.dist[..pairs];
+        for k in k0..k1 {
+            let col = &s.xt[k * n..(k + 1) * n];
+            // The first coordinate starts the sums from 0 (no array to clear).
+            let first = k == k0;
+            let mut off = 0;
+            for i in 0..n.saturating_sub(1) {
+                let m = n - i - 1;
+                let xi = col[i];
+                for (d2, &xj) in dist[off..off + m].iter_mut().zip(&col[i + 1..]) {
+                    let diff = xj - xi;
+                    let acc = if first { 0.0 } else { *d2 };
+                    *d2 = acc + diff * diff;
+                }
+                off += m;
+            }
+        }
+        let force = &mut s.force[..pairs];
+        match &table {
+            Some(t) => t.eval_lockstep(dist, force),
+            None => {
+                for (f, dd) in force.iter_mut().zip(dist.iter()) {
+                    let r = dd.sqrt();
+                    *f = goa.s(2.0 + r % 2.0) / (r + f64::EPSILON);
+                }
+            }
+        }
+        let force = &s.force[..pairs];
+        // Up to four coordinates side by side: each coordinate's sums keep their order
+        // (the same values), and the four running sums are independent chains.
+        let mut k = k0;
+        while k < k1 {
+            let g = (k1 - k).min(4);
+            let coef = |k: usize| c * 0.5 * (hi[k] - lo[k]);
+            let (xt, soc) = (&s.xt[k * n..(k + g) * n], &mut s.social[k * n..(k + g) * n]);
+            match g {
+                4 => social_terms::<4>(n, std::array::from_fn(|q| coef(k + q)), xt, soc, force),
+                3 => social_terms::<3>(n, std::array::from_fn(|q| coef(k + q)), xt, soc, force),
+                2 => social_terms::<2>(n, std::array::from_fn(|q| coef(k + q)), xt, soc, force),
+                _ => social_terms::<1>(n, [coef(k)], xt, soc, force),
+            }
+            k += g;
+        }
+        k0 = k1;
+    }
+}
+
 /// The social terms of `G` coordinates (transposed positions `xt` and sums `social`, `G`
 /// rows of `n`): for every pair `i < j` (by `i`, then `j`) with force `f`,
 /// `term = coef·f·(x_j − x_i)` is subtracted from `social_j` and added to agent `i`'s running
 /// sum, which joins `social_i` after its row — per coordinate exactly the order of the pair
-/// loop in [`Goa`]'s step, the `G` coordinates interleaved.
+/// loop of [`social_sums`], the `G` coordinates interleaved.
 #[inline(always)]
 fn social_terms<const G: usize>(
     n: usize,
@@ -330,158 +305,12 @@ fn social_terms<const G: usize>(
 /// `v mod 2` for `v ≥ 0` (or NaN), exactly as `v % 2.0` (`fmod`) but branch-free:
 /// `v − 2⌊v/2⌋` with the floor by the `2⁵²` rounding trick (values ≥ 2⁵² are integers).
 #[inline(always)]
-fn mod2(v: f64) -> f64 {
+pub(super) fn mod2(v: f64) -> f64 {
     const TWO52: f64 = 4_503_599_627_370_496.0;
     let h = 0.5 * v;
     let r = if h < TWO52 { (h + TWO52) - TWO52 } else { h };
     let fl = if r > h { r - 1.0 } else { r };
     v - 2.0 * fl
-}
-
-impl Solver for Goa {
-    type State = GoaState;
-
-    fn name(&self) -> &'static str {
-        "goa"
-    }
-
-    fn validate(&self) -> Result<()> {
-        for (v, name) in [
-            (self.c_max, "Goa.c_max"),
-            (self.c_min, "Goa.c_min"),
-            (self.f, "Goa.f"),
-            (self.l, "Goa.l"),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(Error::Parameter {
-                    name,
-                    value: v,
-                    allowed: "a finite number > 0",
-                });
-            }
-        }
-        if self.c_min > self.c_max {
-            return Err(Error::Parameter {
-                name: "Goa.c_min",
-                value: self.c_min,
-                allowed: "c_min <= c_max",
-            });
-        }
-        Ok(())
-    }
-
-    fn init(&self, pop: Population, _ctx: &mut Context<'_, '_>) -> GoaState {
-        let (n, d) = (pop.n, pop.d);
-        GoaState {
-            best: Best::of(&pop),
-            c: self.c_max,
-            social: vec![0.0; n * d],
-            cand: vec![0.0; n * d],
-            cand_f: vec![0.0; n],
-            xt: vec![0.0; n * d],
-            dist: Vec::new(),
-            force: Vec::new(),
-            cheb: ForceTable::new(self).map_or(Vec::new(), |t| t.c.to_vec()),
-            pop,
-        }
-    }
-
-    fn step(&self, s: &mut GoaState, ctx: &mut Context<'_, '_>) {
-        let (n, d) = (s.pop.n, s.pop.d);
-        let c = self.c_max - ctx.progress() * (self.c_max - self.c_min);
-        s.c = c;
-        let bounds = ctx.eval.bounds();
-        let (lo, hi) = (bounds.lower(), bounds.upper());
-        // Positions transposed (`xt[k·N + j]`) so that the pair loops below run over
-        // contiguous agents; `social` is kept transposed too.
-        for (j, row) in s.pop.x.chunks_exact(d).enumerate() {
-            for (k, &v) in row.iter().enumerate() {
-                s.xt[k * n + j] = v;
-            }
-        }
-        s.social.fill(0.0);
-        let block = match self.distance {
-            GoaDistance::Blocks2 => 2,
-            GoaDistance::Full => d,
-        };
-        let table = ForceTable::from_coefficients(&s.cheb);
-        // Pairwise terms, each pair once: s(·) is symmetric and the unit vector antisymmetric.
-        // Per block of coordinates, the distances and forces of all `N(N−1)/2` pairs
-        // (`i < j`, by `i` then `j`) are computed first, side by side (the Chebyshev
-        // recurrence of many pairs in lockstep instead of one long dependency chain per
-        // pair), then the terms are accumulated in the same order as pair by pair.
-        let pairs = n * n.saturating_sub(1) / 2;
-        for v in [&mut s.dist, &mut s.force] {
-            v.resize(pairs, 0.0);
-        }
-        let mut k0 = 0;
-        while k0 < d {
-            let k1 = (k0 + block).min(d);
-            let dist = &mut s.dist[..pairs];
-            for k in k0..k1 {
-                let col = &s.xt[k * n..(k + 1) * n];
-                // The first coordinate starts the sums from 0 (no array to clear).
-                let first = k == k0;
-                let mut off = 0;
-                for i in 0..n.saturating_sub(1) {
-                    let m = n - i - 1;
-                    let xi = col[i];
-                    for (d2, &xj) in dist[off..off + m].iter_mut().zip(&col[i + 1..]) {
-                        let diff = xj - xi;
-                        let acc = if first { 0.0 } else { *d2 };
-                        *d2 = acc + diff * diff;
-                    }
-                    off += m;
-                }
-            }
-            let force = &mut s.force[..pairs];
-            match &table {
-                Some(t) => t.eval_lockstep(dist, force),
-                None => {
-                    for (f, dd) in force.iter_mut().zip(dist.iter()) {
-                        let r = dd.sqrt();
-                        *f = self.s(2.0 + r % 2.0) / (r + f64::EPSILON);
-                    }
-                }
-            }
-            let force = &s.force[..pairs];
-            // Up to four coordinates side by side: each coordinate's sums keep their order
-            // (the same values), and the four running sums are independent chains.
-            let mut k = k0;
-            while k < k1 {
-                let g = (k1 - k).min(4);
-                let coef = |k: usize| c * 0.5 * (hi[k] - lo[k]);
-                let (xt, soc) = (&s.xt[k * n..(k + g) * n], &mut s.social[k * n..(k + g) * n]);
-                match g {
-                    4 => social_terms::<4>(n, std::array::from_fn(|q| coef(k + q)), xt, soc, force),
-                    3 => social_terms::<3>(n, std::array::from_fn(|q| coef(k + q)), xt, soc, force),
-                    2 => social_terms::<2>(n, std::array::from_fn(|q| coef(k + q)), xt, soc, force),
-                    _ => social_terms::<1>(n, [coef(k)], xt, soc, force),
-                }
-                k += g;
-            }
-            k0 = k1;
-        }
-        let rng = &mut *ctx.rng;
-        for i in 0..n {
-            for k in 0..d {
-                let z = if self.gaussian { rng.normal() } else { 1.0 };
-                s.cand[i * d + k] = c * z * s.social[k * n + i] + s.best.x[k];
-            }
-            bounds.clip(&mut s.cand[i * d..(i + 1) * d]);
-        }
-        ctx.eval.evaluate(&s.cand, &mut s.cand_f);
-        if self.greedy {
-            super::pso::update_pbest(&mut s.pop, &s.cand, &s.cand_f);
-        } else {
-            std::mem::swap(&mut s.pop.x, &mut s.cand);
-            std::mem::swap(&mut s.pop.f, &mut s.cand_f);
-        }
-        s.best.update(&s.pop.x, &s.pop.f, d);
-        if self.greedy {
-            s.best.update(&s.cand, &s.cand_f, d);
-        }
-    }
 }
 
 #[cfg(test)]
@@ -530,7 +359,14 @@ mod tests {
 
     #[test]
     fn lockstep_equals_pairwise() {
-        // The lockstep evaluation gives bit for bit the values of the per-pair one.
+        // The lockstep evaluation gives bit for bit the values of the per-pair one, in
+        // both builds (the AVX2 one where this CPU has it).
+        if !crate::simd::avx2_available() {
+            eprintln!(
+                "note: lockstep_equals_pairwise compares the portable build only: the AVX2 \
+                 path is not active here (no AVX2, or AUVLAB_PORTABLE=1)"
+            );
+        }
         let goa = Goa::default();
         let t = ForceTable::new(&goa).unwrap();
         let mut r = crate::rng::Rng::seed_from_u64(8);
@@ -638,5 +474,67 @@ mod tests {
             assert_eq!(mod2(v).to_bits(), (v % 2.0).to_bits(), "{v}");
         }
         assert!(mod2(f64::NAN).is_nan() && mod2(f64::INFINITY).is_nan());
+    }
+
+    /// The kernel equals, bit for bit, the plain pair loop (per block, pair by pair, the
+    /// distance, the same table's force, then every coordinate's term), for both distance
+    /// modes, an odd and an even population and an odd dimension; and without a table
+    /// (exact `s`) likewise.
+    #[test]
+    fn social_sums_equal_the_plain_pair_loop_with_the_same_table() {
+        for (n, d) in [(7, 5), (8, 4), (2, 3), (20, 7)] {
+            for block in [2, d] {
+                for exact in [false, true] {
+                    let goa = Goa::default();
+                    let mut r = crate::rng::Rng::seed_from_u64(n as u64 * 31 + d as u64);
+                    let (lo, hi) = (vec![-3.0; d], vec![4.0; d]);
+                    let mut pop = crate::core::Population::zeros(n, d);
+                    for v in pop.x.iter_mut() {
+                        *v = r.range(-3.0, 4.0);
+                    }
+                    let mut s = goa.new_state(pop);
+                    if exact {
+                        s.cheb.clear();
+                    }
+                    let c = 0.37;
+                    social_sums(&goa, &mut s, c, &lo, &hi, block);
+                    let table = ForceTable::from_coefficients(&s.cheb);
+                    let x = |i: usize, k: usize| s.pop.x[i * d + k];
+                    let mut plain = vec![0.0; n * d];
+                    let mut k0 = 0;
+                    while k0 < d {
+                        let k1 = (k0 + block).min(d);
+                        for i in 0..n {
+                            let mut acc = vec![0.0; k1 - k0];
+                            for j in i + 1..n {
+                                let mut d2 = 0.0;
+                                for k in k0..k1 {
+                                    let diff = x(j, k) - x(i, k);
+                                    d2 += diff * diff;
+                                }
+                                let rr = f64::sqrt(d2);
+                                let f = match &table {
+                                    Some(t) => t.eval(mod2(rr)) / (rr + f64::EPSILON),
+                                    None => goa.s(2.0 + rr % 2.0) / (rr + f64::EPSILON),
+                                };
+                                for k in k0..k1 {
+                                    let term = c * 0.5 * (hi[k] - lo[k]) * f * (x(j, k) - x(i, k));
+                                    plain[k * n + j] -= term;
+                                    acc[k - k0] += term;
+                                }
+                            }
+                            for k in k0..k1 {
+                                plain[k * n + i] += acc[k - k0];
+                            }
+                        }
+                        k0 = k1;
+                    }
+                    for (a, b) in s.social.iter().zip(&plain) {
+                        assert_eq!(a.to_bits(), b.to_bits(), "n {n} d {d} block {block}");
+                    }
+                    assert!(plain.iter().any(|v| *v != 0.0));
+                }
+            }
+        }
     }
 }
