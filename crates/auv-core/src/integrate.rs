@@ -33,18 +33,27 @@ impl Rk4 {
     /// One step from `(t, x)` with input `u` held over `[t, t + h]`.
     #[inline]
     pub fn step<D: Dynamics>(&self, sys: &D, t: f64, x: &D::State, u: &D::Input) -> D::State {
-        let h = self.h;
-        let k1 = sys.derivative(t, x, u);
-        let k2 = sys.derivative(t + 0.5 * h, &x.add_scaled(0.5 * h, &k1), u);
-        let k3 = sys.derivative(t + 0.5 * h, &x.add_scaled(0.5 * h, &k2), u);
-        let k4 = sys.derivative(t + h, &x.add_scaled(h, &k3), u);
-        let mut next = x
-            .add_scaled(h / 6.0, &k1)
-            .add_scaled(h / 3.0, &k2)
-            .add_scaled(h / 3.0, &k3)
-            .add_scaled(h / 6.0, &k4);
+        let mut next = Self::stages(self.h, t, x, |t, x| sys.derivative(t, x, u));
         sys.project(&mut next);
         next
+    }
+
+    /// The four stages of classical RK4 for the vector field `f(t, x)` over one step of
+    /// size `h` from `(t, x)`, and their combination x + h/6·k₁ + h/3·k₂ + h/3·k₃ + h/6·k₄,
+    /// without a projection: [`Rk4::step`] is this followed by [`Dynamics::project`]. For a
+    /// caller that holds more than the input over a step (a pre-summed force, a sampled
+    /// environment) and must give the same bits as `step` (same stage times, same operation
+    /// order). No allocation.
+    #[inline(always)]
+    pub fn stages<S: StateVector>(h: f64, t: f64, x: &S, mut f: impl FnMut(f64, &S) -> S) -> S {
+        let k1 = f(t, x);
+        let k2 = f(t + 0.5 * h, &x.add_scaled(0.5 * h, &k1));
+        let k3 = f(t + 0.5 * h, &x.add_scaled(0.5 * h, &k2));
+        let k4 = f(t + h, &x.add_scaled(h, &k3));
+        x.add_scaled(h / 6.0, &k1)
+            .add_scaled(h / 3.0, &k2)
+            .add_scaled(h / 3.0, &k3)
+            .add_scaled(h / 6.0, &k4)
     }
 }
 

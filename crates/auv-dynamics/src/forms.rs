@@ -16,10 +16,8 @@ use crate::kinematics::{
     euler_from_rotation, euler_rate_matrix, quaternion_from_euler, quaternion_rate,
     rotation_from_quaternion, rotation_zyx, unwrap_near,
 };
-use auv_core::ControlInput;
-use auv_core::{
-    Environment, Eta, Mat3, Nu, StateVector, Tau, Vec3, Vec12, VehicleDynamics, VehicleSnapshot,
-};
+use auv_core::{ControlInput, Rk4};
+use auv_core::{Environment, Eta, Mat3, Nu, Tau, Vec3, Vec12, VehicleDynamics, VehicleSnapshot};
 use nalgebra::{SVector, Vector4};
 
 /// 13-vector (ν, position, quaternion).
@@ -172,7 +170,7 @@ impl QuaternionForm<'_> {
     /// The derivative for a state-independent force `forcing` (control + external force,
     /// see [`Remus::body_acceleration_forced`]) under the rest of `env`.
     #[inline(always)]
-    pub fn derivative_forced(&self, x: &Vec13, forcing: &Tau, env: &Environment) -> Vec13 {
+    pub(crate) fn derivative_forced(&self, x: &Vec13, forcing: &Tau, env: &Environment) -> Vec13 {
         quaternion_derivative(x, |nu, rot| {
             self.0.body_acceleration_forced(nu, rot, forcing, env)
         })
@@ -180,9 +178,13 @@ impl QuaternionForm<'_> {
 
     /// One classical RK4 step of size `h` with the input and the environment held over the
     /// step (the closed loop's zero-order hold and held disturbance sampling), then the
-    /// quaternion renormalised: the same arithmetic as `auv_core::Rk4::step` on
-    /// `Disturbed<QuaternionForm, held environment>`. For a generalised force the
+    /// quaternion renormalised: `auv_core::Rk4::step` on `Disturbed<QuaternionForm, held
+    /// environment>`, through the same [`Rk4::stages`]. For a generalised force the
     /// saturated control force plus `env.force` is summed once, not once per stage.
+    ///
+    /// The closed loop's fast path (called by `experiments`), not a stable API: hidden from
+    /// the documentation.
+    #[doc(hidden)]
     #[inline]
     pub fn rk4_step_held(
         &self,
@@ -194,12 +196,10 @@ impl QuaternionForm<'_> {
         let mut next = match input {
             ControlInput::Generalized(_) => {
                 let forcing = self.0.control_force(input, 0.0) + env.force;
-                let f = |x: &Vec13| self.derivative_forced(x, &forcing, env);
-                rk4_combine(h, x, f)
+                Rk4::stages(h, 0.0, x, |_, x| self.derivative_forced(x, &forcing, env))
             }
             ControlInput::Actuators(_) => {
-                let f = |x: &Vec13| self.derivative_in(0.0, x, input, env);
-                rk4_combine(h, x, f)
+                Rk4::stages(h, 0.0, x, |_, x| self.derivative_in(0.0, x, input, env))
             }
         };
         self.project_state(&mut next);
@@ -224,19 +224,6 @@ fn quaternion_derivative(x: &Vec13, acceleration: impl FnOnce(&Nu, &Mat3) -> Nu)
     dx
 }
 
-/// The four stages and the combination of `auv_core::Rk4::step` (same operation order).
-#[inline(always)]
-fn rk4_combine(h: f64, x: &Vec13, f: impl Fn(&Vec13) -> Vec13) -> Vec13 {
-    let k1 = f(x);
-    let k2 = f(&x.add_scaled(0.5 * h, &k1));
-    let k3 = f(&x.add_scaled(0.5 * h, &k2));
-    let k4 = f(&x.add_scaled(h, &k3));
-    x.add_scaled(h / 6.0, &k1)
-        .add_scaled(h / 3.0, &k2)
-        .add_scaled(h / 3.0, &k3)
-        .add_scaled(h / 6.0, &k4)
-}
-
 impl auv_core::Dynamics for QuaternionForm<'_> {
     type State = Vec13;
     type Input = ControlInput;
@@ -253,7 +240,7 @@ impl auv_core::Dynamics for QuaternionForm<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use auv_core::{Disturbance, Disturbed, Rk4};
+    use auv_core::{Disturbance, Disturbed};
 
     struct Held(Environment);
     impl Disturbance for Held {

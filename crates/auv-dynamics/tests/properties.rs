@@ -341,47 +341,6 @@ fn derivative_is_finite_at_golden_state_in_both_forms() {
     );
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
-
-    /// The fused zero-current kernel equals the explicit force sums to rounding.
-    #[test]
-    fn fused_kernel_equals_explicit_sums(
-        nu in proptest::array::uniform6(-2.0f64..2.0),
-        ang in proptest::array::uniform3(-1.4f64..1.4),
-        tau in proptest::array::uniform6(-100.0f64..100.0),
-        fins in proptest::array::uniform2(-0.3f64..0.3),
-    ) {
-        let model = Remus::prestero();
-        prop_assert!(model.uses_symmetric_kernel());
-        let nu = Nu::from_row_slice(&nu);
-        let rot = rotation_zyx(ang[0], ang[1] * 2.0, ang[2] * 2.0);
-        for input in [ControlInput::Generalized(Tau::from_row_slice(&tau)), model.actuators(fins[0], fins[1])] {
-            let fast = model.body_acceleration(&nu, &rot, &input, &Environment::CALM);
-            let slow = model.body_acceleration_explicit(&nu, &rot, &input, &Environment::CALM);
-            let scale = slow.amax().max(1.0);
-            prop_assert!((fast - slow).amax() <= 1e-12 * scale, "{fast:?} vs {slow:?}");
-        }
-    }
-}
-
-#[test]
-fn asymmetric_vehicle_takes_the_general_path() {
-    let mut p = RemusParams::prestero();
-    p.xg = 0.01;
-    let model = Remus::new(p).unwrap();
-    assert!(!model.uses_symmetric_kernel());
-    let nu = Nu::new(1.4, 0.1, -0.05, 0.2, -0.1, 0.15);
-    let rot = rotation_zyx(0.1, -0.2, 0.3);
-    let input = model.actuators(-0.1, 0.05);
-    let a = model.body_acceleration(&nu, &rot, &input, &Environment::CALM);
-    let b = model.body_acceleration_explicit(&nu, &rot, &input, &Environment::CALM);
-    assert_eq!(a, b);
-    // ... and x_g changes the answer (the rigid-body terms are general).
-    let c = Remus::prestero().body_acceleration(&nu, &rot, &input, &Environment::CALM);
-    assert!((a - c).amax() > 1e-6);
-}
-
 #[test]
 fn vehicles_by_name() {
     use auv_dynamics::VEHICLE_NAMES;

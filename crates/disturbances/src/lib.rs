@@ -38,7 +38,6 @@
 mod config;
 pub mod current;
 mod error;
-mod fastmath;
 pub mod path;
 mod set;
 pub mod uncertainty;

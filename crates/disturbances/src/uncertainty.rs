@@ -27,10 +27,10 @@
 
 use crate::DisturbanceError;
 use crate::error::check;
-use crate::fastmath;
 use crate::path::{GaussMarkovStep, SampledPath, grid_len};
 use auv_core::{Disturbance, Environment, Nu, VehicleSnapshot};
 use auv_dynamics::RemusParams;
+use auvlab_fastmath::{SIN_LANES_ARG_MAX, sin_lanes, sin_std_lanes};
 use rand::{Rng, RngExt};
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
@@ -294,10 +294,10 @@ impl LumpedUncertainty {
             arg[i] = self.omega[i] * t + self.phase[i];
         }
         // |Ω t + φ| ≤ Ω_max |t| + 2π (false for NaN t).
-        let tone = if t.abs() * self.max_omega <= fastmath::SIN_ARG_MAX - TAU {
-            fastmath::sin_lanes(arg)
+        let tone = if t.abs() * self.max_omega <= SIN_LANES_ARG_MAX - TAU {
+            sin_lanes(arg)
         } else {
-            fastmath::sin_std_lanes(arg)
+            sin_std_lanes(arg)
         };
         let mut d = [0.0; 6];
         for i in 0..6 {

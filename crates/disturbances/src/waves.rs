@@ -38,8 +38,8 @@
 
 use crate::DisturbanceError;
 use crate::error::check;
-use crate::fastmath;
 use auv_core::{Disturbance, Environment, Tau, VehicleSnapshot};
+use auvlab_fastmath::{EXP2_ARG_MIN, SIN_LANES_ARG_MAX, exp2_neg_lanes, sin_lanes};
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{LOG2_E, TAU};
@@ -279,7 +279,7 @@ impl Lane {
         for j in 0..LANES {
             a[j] = self.w[j] * t - self.kx[j] * xi + self.phase[j];
         }
-        let sn = fastmath::sin_lanes(a);
+        let sn = sin_lanes(a);
         let mut s = [0.0; LANES];
         for j in 0..LANES {
             s[j] = self.slope_amp[j] * sn[j];
@@ -294,7 +294,7 @@ impl Lane {
         for j in 0..LANES {
             u[j] = self.neg_k_log2e[j] * depth;
         }
-        fastmath::exp2_neg_lanes(u)
+        exp2_neg_lanes(u)
     }
 }
 
@@ -372,8 +372,8 @@ impl Waves {
         // The fast kernels' ranges, checked once per call: every phase |ϑ_i| ≤ max|w| |t| +
         // max|kx| |ξ| + 2π within the sine's, and with attenuation k_i log₂e · depth ≤ 1020
         // (deeper than ~240 m for the paper's sea). Both are false for NaN input.
-        let in_range = t.abs() * self.max_w + xi.abs() * self.max_kx <= fastmath::SIN_ARG_MAX - TAU
-            && (!self.depth_attenuation || z * self.max_k_log2e <= -fastmath::EXP2_ARG_MIN);
+        let in_range = t.abs() * self.max_w + xi.abs() * self.max_kx <= SIN_LANES_ARG_MAX - TAU
+            && (!self.depth_attenuation || z * self.max_k_log2e <= -EXP2_ARG_MIN);
         if !in_range {
             return self.slope_sums_std(t, xi, z);
         }

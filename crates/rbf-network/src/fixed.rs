@@ -6,13 +6,13 @@
 //! twice. It computes what [`RbfNetwork`](crate::RbfNetwork) on the same
 //! [`GaussianGrid`](crate::GaussianGrid) computes, to rounding (tested to 1e-12), but
 //! evaluates each of the 2N per-input factors g_k(x) = exp(−(x − c_k)²/(2b²)) directly with
-//! the branch-free [`exp_nonpositive`](crate::fastexp::exp_nonpositive) (relative error
-//! ≤ 2.3e-16 per factor) instead of the general grid's two-`exp` recurrence: the 2N
+//! the branch-free `auvlab_fastmath::exp_nonpositive` (relative error ≤ 2.3e-16 per factor,
+//! that crate's accuracy table) instead of the general grid's two-`exp` recurrence: the 2N
 //! arguments sit in one array, so the loop runs in SSE2 pairs with no call and no branch on
 //! the nearest centre.
 
-use crate::fastexp::exp_nonpositive;
 use crate::{AdaptationLaw, Error, GridAxis};
+use auvlab_fastmath::exp_nonpositive;
 
 /// An N × N Gaussian grid network on two inputs: ŷ = Ŵᵀh(x), h_{ab} = g_a(x₀)·g_b(x₁).
 #[derive(Debug, Clone, PartialEq)]

@@ -32,7 +32,6 @@
 
 mod basis;
 mod error;
-pub mod fastexp;
 mod fixed;
 mod grid;
 mod network;

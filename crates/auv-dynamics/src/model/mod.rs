@@ -1,10 +1,13 @@
-//! The REMUS model: constant mass matrix (eq. A.1) and the force sums ΣX…ΣN.
+//! The REMUS model: constant mass matrix (eq. A.1), the force sums ΣX…ΣN written out, and
+//! the one dispatcher that picks the fused kernel of `symmetric.rs` where it applies.
+
+mod symmetric;
 
 use crate::kinematics::skew;
 use crate::{DynamicsError, RemusParams};
 use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 use auv_core::{Environment, Mat3, Mat6, Nu, Tau, Vec3};
-use nalgebra::Matrix3;
+use symmetric::SymmetricKernel;
 
 /// Prestero's REMUS 100 model, ready to evaluate.
 ///
@@ -24,40 +27,6 @@ pub struct Remus {
     limits: InputLimits,
     /// The fused kernel for laterally symmetric vehicles, when it applies.
     symmetric: Option<SymmetricKernel>,
-}
-
-/// Prestero's force sums regrouped for a vehicle with x_g = y_g = 0 and no products of
-/// inertia (every torpedo-shaped AUV, REMUS among them): the rigid-body Coriolis terms merge
-/// into the hydrodynamic coefficients exactly as in Prestero's own sums (for example
-/// (X_wq − m) wq), and M_s splits into a longitudinal block {u, w, q} and a lateral block
-/// {v, p, r}, so M_s⁻¹ is two 3×3 blocks. Used at zero current; equal to the explicit sums
-/// to rounding (tested).
-#[derive(Debug, Clone, PartialEq)]
-struct SymmetricKernel {
-    /// M_s⁻¹ restricted to (u, w, q) × (X, Z, M).
-    lon_inv: Matrix3<f64>,
-    /// M_s⁻¹ restricted to (v, p, r) × (Y, K, N).
-    lat_inv: Matrix3<f64>,
-    c: MergedCoefficients,
-}
-
-/// Merged coefficients (names: force row, then monomial).
-#[derive(Debug, Clone, PartialEq)]
-struct MergedCoefficients {
-    x_wq: f64,
-    x_vr: f64,
-    x_pr: f64,
-    y_wp: f64,
-    y_ur: f64,
-    y_qr: f64,
-    z_uq: f64,
-    z_vp: f64,
-    z_pp_qq: f64,
-    k_qr: f64,
-    k_wp_ur: f64,
-    m_rp: f64,
-    m_vr_wq: f64,
-    n_pq: f64,
 }
 
 impl Remus {
@@ -132,110 +101,8 @@ impl Remus {
             limits,
             symmetric: None,
         };
-        model.symmetric = model.symmetric_kernel();
+        model.symmetric = SymmetricKernel::new(&model.params, &model.m_s);
         Ok(model)
-    }
-
-    /// Builds the fused kernel if the vehicle is laterally symmetric in mass (see
-    /// [`SymmetricKernel`]): x_g = y_g = 0, no products of inertia, and M_s exactly
-    /// block-decoupled between {u, w, q} and {v, p, r}.
-    fn symmetric_kernel(&self) -> Option<SymmetricKernel> {
-        let p = &self.params;
-        if p.xg != 0.0 || p.yg != 0.0 || p.ixy != 0.0 || p.ixz != 0.0 || p.iyz != 0.0 {
-            return None;
-        }
-        const LON: [usize; 3] = [0, 2, 4];
-        const LAT: [usize; 3] = [1, 3, 5];
-        for &i in &LON {
-            for &j in &LAT {
-                if self.m_s[(i, j)] != 0.0 || self.m_s[(j, i)] != 0.0 {
-                    return None;
-                }
-            }
-        }
-        let block = |idx: [usize; 3]| Matrix3::from_fn(|i, j| self.m_s[(idx[i], idx[j])]);
-        let lon_inv = block(LON).try_inverse()?;
-        let lat_inv = block(LAT).try_inverse()?;
-        let m = p.mass;
-        let zg = p.zg;
-        Some(SymmetricKernel {
-            lon_inv,
-            lat_inv,
-            c: MergedCoefficients {
-                x_wq: p.xwq - m,
-                x_vr: p.xvr + m,
-                x_pr: -m * zg,
-                y_wp: p.ywp + m,
-                y_ur: p.yur - m,
-                y_qr: -m * zg,
-                z_uq: p.zuq + m,
-                z_vp: p.zvp - m,
-                z_pp_qq: m * zg,
-                k_qr: -(p.izz - p.iyy),
-                k_wp_ur: -m * zg,
-                m_rp: p.mrp - (p.ixx - p.izz),
-                m_vr_wq: m * zg,
-                n_pq: p.npq - (p.iyy - p.ixx),
-            },
-        })
-    }
-
-    /// The fused zero-current kernel: Prestero's sums as he writes them (section 7a of the
-    /// parameter notes), then the two 3×3 blocks of M_s⁻¹.
-    #[inline(always)]
-    fn symmetric_acceleration(&self, k: &SymmetricKernel, nu: &Nu, gb: &Vec3, tau: &Tau) -> Nu {
-        let p = &self.params;
-        let c = &k.c;
-        let (u, v, w, pp, q, r) = (nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]);
-        let hs = self.restoring(gb);
-        let x = hs[0]
-            + p.xuu * u.abs() * u
-            + c.x_wq * w * q
-            + p.xqq * q * q
-            + c.x_vr * v * r
-            + p.xrr * r * r
-            + c.x_pr * pp * r
-            + tau[0];
-        let y = hs[1]
-            + p.yvv * v.abs() * v
-            + p.yrr * r.abs() * r
-            + p.yuv * u * v
-            + c.y_wp * w * pp
-            + c.y_ur * u * r
-            + p.ypq * pp * q
-            + c.y_qr * q * r
-            + tau[1];
-        let z = hs[2]
-            + p.zww * w.abs() * w
-            + p.zqq * q.abs() * q
-            + p.zuw * u * w
-            + c.z_uq * u * q
-            + c.z_vp * v * pp
-            + p.zrp * r * pp
-            + c.z_pp_qq * (pp * pp + q * q)
-            + tau[2];
-        let kk =
-            hs[3] + p.kpp * pp.abs() * pp + c.k_qr * q * r + c.k_wp_ur * (w * pp - u * r) + tau[3];
-        let mm = hs[4]
-            + p.mww * w.abs() * w
-            + p.mqq * q.abs() * q
-            + p.muq * u * q
-            + p.mvp * v * pp
-            + c.m_rp * r * pp
-            + c.m_vr_wq * (v * r - w * q)
-            + p.muw * u * w
-            + tau[4];
-        let nn = hs[5]
-            + p.nvv * v.abs() * v
-            + p.nrr * r.abs() * r
-            + p.nuv * u * v
-            + p.nur * u * r
-            + p.nwp * w * pp
-            + c.n_pq * pp * q
-            + tau[5];
-        let lon = k.lon_inv * Vec3::new(x, z, mm);
-        let lat = k.lat_inv * Vec3::new(y, kk, nn);
-        Nu::new(lon.x, lat.x, lon.y, lat.y, lon.z, lat.z)
     }
 
     /// Replaces the input limits (fin limit and per-axis generalised-force limits).
@@ -276,8 +143,9 @@ impl Remus {
     }
 
     /// `true` when the fused kernel for laterally symmetric vehicles is in use at zero
-    /// current (x_g = y_g = 0, no products of inertia).
-    pub fn uses_symmetric_kernel(&self) -> bool {
+    /// current (x_g = y_g = 0, no products of inertia). For the tests that pin the kernel.
+    #[cfg(test)]
+    pub(crate) fn uses_symmetric_kernel(&self) -> bool {
         self.symmetric.is_some()
     }
 
@@ -405,30 +273,7 @@ impl Remus {
         input: &ControlInput,
         env: &Environment,
     ) -> Nu {
-        let has_current = env.current != Vec3::zeros() || env.current_rate != Vec3::zeros();
-        if let Some(k) = &self.symmetric {
-            if !has_current {
-                let gb = Vec3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
-                let tau = self.control_force(input, nu[0]) + env.force;
-                return self.symmetric_acceleration(k, nu, &gb, &tau) + env.acceleration;
-            }
-            // With a current the control force of the fins depends on the relative surge.
-            if let ControlInput::Generalized(_) = input {
-                let tau = self.control_force(input, 0.0) + env.force;
-                return self.symmetric_current_acceleration(k, nu, rot, &tau, env);
-            }
-            return self.body_acceleration_explicit(nu, rot, input, env);
-        }
-        if !has_current {
-            let gb = Vec3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
-            let rhs = self.restoring(&gb)
-                + self.rigid_body_coriolis(nu)
-                + self.hydrodynamic(nu)
-                + self.control_force(input, nu[0])
-                + env.force;
-            return self.m_s_inv * rhs + env.acceleration;
-        }
-        self.body_acceleration_explicit(nu, rot, input, env)
+        self.acceleration(nu, rot, Forcing::Input(input), env)
     }
 
     /// [`Remus::body_acceleration`] for an input whose force does not depend on the state (a
@@ -436,75 +281,56 @@ impl Remus {
     /// summed: the closed loop computes it once per step instead of once per RK4 stage.
     /// `env.force` itself is not read; `env.acceleration` and the current are.
     #[inline(always)]
-    pub fn body_acceleration_forced(
+    pub(crate) fn body_acceleration_forced(
         &self,
         nu: &Nu,
         rot: &Mat3,
         forcing: &Tau,
         env: &Environment,
     ) -> Nu {
-        let has_current = env.current != Vec3::zeros() || env.current_rate != Vec3::zeros();
-        if let Some(k) = &self.symmetric {
-            if !has_current {
-                let gb = Vec3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
-                return self.symmetric_acceleration(k, nu, &gb, forcing) + env.acceleration;
-            }
-            return self.symmetric_current_acceleration(k, nu, rot, forcing, env);
-        }
-        let env2 = Environment {
-            force: *forcing,
-            ..*env
-        };
-        let input = ControlInput::Generalized(Tau::zeros());
-        if !has_current {
-            let gb = Vec3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
-            let rhs = self.restoring(&gb)
-                + self.rigid_body_coriolis(nu)
-                + self.hydrodynamic(nu)
-                + env2.force;
-            return self.m_s_inv * rhs + env.acceleration;
-        }
-        self.body_acceleration_explicit(nu, rot, &input, &env2)
+        self.acceleration(nu, rot, Forcing::Summed(forcing), env)
     }
 
-    /// The fused kernel under a current (symmetric vehicles, `tau` = every state-independent
-    /// force: control + external). The merged sums are evaluated at the relative velocity
-    /// ν_r = ν − ν_c; since the rigid-body Coriolis terms are linear in the linear velocity
-    /// for a given ω, C_RB(ν)ν − C_RB(ν_r)ν_r = [m ω × ν_c; m r_g × (ω × ν_c)], which is added
-    /// back with the added-mass term M_A ν̇_c (ν̇_c = Rᵀ v̇_c − ω × ν_c, only its linear part
-    /// is non-zero). Equal to [`Remus::body_acceleration_explicit`] to rounding (tested).
+    /// The one dispatcher behind both entry points. A symmetric vehicle takes the fused
+    /// kernel at zero current (for any input: the fins' force is evaluated at ν's surge
+    /// first) and under a current when the force is state-independent; a general vehicle
+    /// takes the explicit sums at zero current (ν_r = ν, no M_A ν̇_c term); the rest (fins
+    /// under a current, a general vehicle under a current) goes to
+    /// [`Remus::body_acceleration_explicit`]. Each branch keeps its own summation order: the
+    /// two entry points agree bit for bit where they take the fused kernel (tested), to
+    /// rounding elsewhere (a pre-summed force is added in one piece).
     #[inline(always)]
-    fn symmetric_current_acceleration(
-        &self,
-        k: &SymmetricKernel,
-        nu: &Nu,
-        rot: &Mat3,
-        tau: &Tau,
-        env: &Environment,
-    ) -> Nu {
-        let p = &self.params;
+    fn acceleration(&self, nu: &Nu, rot: &Mat3, forcing: Forcing<'_>, env: &Environment) -> Nu {
+        let has_current = env.current != Vec3::zeros() || env.current_rate != Vec3::zeros();
         let gb = Vec3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
-        let BodyCurrent {
-            nu_r,
-            nuc_dot,
-            w_cross_nuc: wxc,
-        } = body_current(nu, rot, env);
-        let m = p.mass;
-        // −C_RB(ν)ν + C_RB(ν_r)ν_r: force −m ω×ν_c, moment −m r_g×(ω×ν_c), r_g = (0, 0, z_g).
-        let zg = p.zg;
-        let f = -wxc * m;
-        let mo = Vec3::new(zg * wxc.y, -zg * wxc.x, 0.0) * m;
-        // M_A [ν̇_c; 0] with Prestero's added-mass pattern (see `Remus::new`).
-        let (a, b, c) = (nuc_dot.x, nuc_dot.y, nuc_dot.z);
-        let extra = Tau::new(
-            f.x - p.xudot * a,
-            f.y - p.yvdot * b,
-            f.z - p.zwdot * c,
-            mo.x,
-            mo.y - p.mwdot * c,
-            -p.nvdot * b,
-        );
-        self.symmetric_acceleration(k, &nu_r, &gb, &(tau + extra)) + env.acceleration
+        match (&self.symmetric, has_current) {
+            (Some(k), false) => {
+                let tau = forcing.total(self, nu[0], env);
+                k.acceleration(self, nu, &gb, &tau) + env.acceleration
+            }
+            // Under a current the fins' force depends on the relative surge: only a
+            // state-independent force takes the fused kernel.
+            (Some(k), true) if forcing.is_state_independent() => {
+                let tau = forcing.total(self, 0.0, env);
+                k.current_acceleration(self, nu, rot, &tau, env)
+            }
+            (None, false) => {
+                let free =
+                    self.restoring(&gb) + self.rigid_body_coriolis(nu) + self.hydrodynamic(nu);
+                self.m_s_inv * forcing.add_to(free, self, nu[0], env) + env.acceleration
+            }
+            _ => match forcing {
+                Forcing::Input(input) => self.body_acceleration_explicit(nu, rot, input, env),
+                Forcing::Summed(total) => {
+                    let env = Environment {
+                        force: *total,
+                        ..*env
+                    };
+                    let input = ControlInput::Generalized(Tau::zeros());
+                    self.body_acceleration_explicit(nu, rot, &input, &env)
+                }
+            },
+        }
     }
 
     /// The same body accelerations as [`Remus::body_acceleration`], always through the
@@ -534,6 +360,41 @@ impl Remus {
     #[inline]
     pub fn free_forces(&self, nu: &Nu, gb: &Vec3) -> Tau {
         self.restoring(gb) + self.rigid_body_coriolis(nu) + self.hydrodynamic(nu)
+    }
+}
+
+/// Where the dispatcher takes the state-independent part of the forces from.
+#[derive(Debug, Clone, Copy)]
+enum Forcing<'a> {
+    /// A control input (saturated at the relative surge speed) plus `env.force`.
+    Input(&'a ControlInput),
+    /// The control force plus `env.force`, already summed (a generalised force).
+    Summed(&'a Tau),
+}
+
+impl Forcing<'_> {
+    /// `true` unless the force depends on the state (fins: on the surge speed).
+    #[inline(always)]
+    fn is_state_independent(&self) -> bool {
+        !matches!(self, Forcing::Input(ControlInput::Actuators(_)))
+    }
+
+    /// Control force + `env.force` at relative surge speed `u_r`.
+    #[inline(always)]
+    fn total(&self, model: &Remus, u_r: f64, env: &Environment) -> Tau {
+        match self {
+            Forcing::Input(input) => model.control_force(input, u_r) + env.force,
+            Forcing::Summed(total) => **total,
+        }
+    }
+
+    /// `acc` + control force + `env.force`, added in that order.
+    #[inline(always)]
+    fn add_to(&self, acc: Tau, model: &Remus, u_r: f64, env: &Environment) -> Tau {
+        match self {
+            Forcing::Input(input) => acc + model.control_force(input, u_r) + env.force,
+            Forcing::Summed(total) => acc + **total,
+        }
     }
 }
 
@@ -569,58 +430,5 @@ pub fn body_current(nu: &Nu, rot: &Mat3, env: &Environment) -> BodyCurrent {
         ),
         nuc_dot: rt * env.current_rate - w_cross_nuc,
         w_cross_nuc,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::kinematics::rotation_zyx;
-
-    /// The fused kernel under a current, and the pre-summed forcing entry point, equal the
-    /// explicit force sums to rounding.
-    #[test]
-    fn fused_current_kernel_equals_explicit_sums() {
-        let model = Remus::prestero();
-        assert!(model.uses_symmetric_kernel());
-        let mut state = 0x0dd_b1a5_e5ba_d5eeu64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
-        for _ in 0..2000 {
-            let nu = Nu::from_fn(|i, _| 2.0 * next() * if i < 3 { 1.0 } else { 0.7 });
-            let rot = rotation_zyx(1.4 * next(), 1.4 * next(), 3.0 * next());
-            let tau = Tau::from_fn(|_, _| 100.0 * next());
-            let env = Environment {
-                force: Tau::from_fn(|_, _| 20.0 * next()),
-                acceleration: Nu::from_fn(|_, _| 0.1 * next()),
-                current: Vec3::from_fn(|_, _| 0.5 * next()),
-                current_rate: Vec3::from_fn(|_, _| 0.05 * next()),
-            };
-            let input = ControlInput::Generalized(tau);
-            let slow = model.body_acceleration_explicit(&nu, &rot, &input, &env);
-            let fast = model.body_acceleration(&nu, &rot, &input, &env);
-            let forced = model.body_acceleration_forced(&nu, &rot, &(tau + env.force), &env);
-            let scale = slow.amax().max(1.0);
-            assert!(
-                (fast - slow).amax() <= 1e-12 * scale,
-                "{fast:?} vs {slow:?}"
-            );
-            assert!(
-                (forced - slow).amax() <= 1e-12 * scale,
-                "{forced:?} vs {slow:?}"
-            );
-            let calm = Environment {
-                current: Vec3::zeros(),
-                current_rate: Vec3::zeros(),
-                ..env
-            };
-            let a = model.body_acceleration(&nu, &rot, &input, &calm);
-            let b = model.body_acceleration_forced(&nu, &rot, &(tau + calm.force), &calm);
-            assert_eq!(a, b);
-        }
     }
 }
