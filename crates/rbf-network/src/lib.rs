@@ -33,7 +33,6 @@
 
 mod basis;
 mod error;
-pub mod fastexp;
 mod fixed;
 mod grid;
 mod network;
