@@ -87,12 +87,24 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 /// Tracking error e = η_d − η with the three angle errors wrapped to (−π, π] (the paper's
-/// sign convention, controllers spec §0).
+/// e = ζ₁ᵈ − ζ₁ of paper eq. (9)).
+///
+/// Each angle error is wrapped exactly as [`wrap_angle`] wraps it, without its `fmod` in the
+/// common case: an error a with a + π ∈ [0, 2π) has (a + π) mod 2π = a + π exactly, so the
+/// wrapped value is (a + π) − π; any other error goes through [`wrap_angle`]. The result is
+/// bit for bit `wrap_angle` applied to each angle (test `tracking_error_is_wrap_angle_bit_for_bit`).
 #[inline]
 pub fn tracking_error(reference: &Eta, measured: &Eta) -> Eta {
+    use std::f64::consts::{PI, TAU};
     let mut e = reference - measured;
     for i in 3..6 {
-        e[i] = wrap_angle(e[i]);
+        let x = e[i] + PI;
+        e[i] = if (0.0..TAU).contains(&x) {
+            let r = x - PI;
+            if r == -PI { PI } else { r }
+        } else {
+            wrap_angle(e[i])
+        };
     }
     e
 }
@@ -116,5 +128,46 @@ mod tests {
             "{}",
             e[3]
         );
+    }
+
+    #[test]
+    fn tracking_error_is_wrap_angle_bit_for_bit() {
+        use std::f64::consts::PI;
+        let mut state = 0x1234_5678_9abc_def1u64;
+        let mut specials = vec![
+            0.0,
+            -0.0,
+            PI,
+            -PI,
+            2.0 * PI,
+            -2.0 * PI,
+            3.0 * PI,
+            1e-17,
+            -1e-17,
+            1e10,
+            -7.5,
+        ];
+        for _ in 0..200_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+            specials.push(u * 20.0);
+        }
+        specials.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
+        for &a in &specials {
+            for b in [0.0, 0.3, -PI, PI - 1e-16] {
+                let r = Eta::new(1.0, 2.0, 3.0, a, b - a, a + b);
+                let m = Eta::new(0.5, -1.0, 0.0, b, a, -b);
+                let mut want = r - m;
+                for i in 3..6 {
+                    want[i] = wrap_angle(want[i]);
+                }
+                let got = tracking_error(&r, &m);
+                for j in 0..6 {
+                    assert_eq!(got[j].to_bits(), want[j].to_bits(), "{a} {b} {j}");
+                }
+            }
+        }
     }
 }

@@ -8,6 +8,12 @@
 //!   step) and an adaptive Dormand–Prince 5(4) used by tests as an accuracy oracle;
 //! * [`ControlInput`] (actuators or a generalised force) and the control vocabulary
 //!   ([`Controller`], [`Reference`], [`Measurement`]) that every controller shares;
+//! * [`kinematics`]: the vehicle-independent kinematics J(η), J(η)⁻¹, J̇(η, ν), the
+//!   controllers' per-step [`Attitude`], quaternions;
+//! * [`NominalModel`]: what a model-based controller knows of the vehicle (M₀, the free
+//!   forces, G₀), so controllers are written against any vehicle model;
+//! * [`sliding`]: the sliding-mode skeleton ([`SlidingFrame`]) the adaptive sliding-mode
+//!   controllers share;
 //! * [`Environment`] and [`Disturbance`]: what the ocean does to the vehicle (an external
 //!   body-frame force and an ocean current), so disturbance models plug into a vehicle model
 //!   without the model knowing about them ([`Disturbed`]).
@@ -19,6 +25,9 @@ pub mod environment;
 pub mod error;
 pub mod input;
 pub mod integrate;
+pub mod kinematics;
+pub mod nominal;
+pub mod sliding;
 pub mod state;
 pub mod tunable;
 pub mod types;
@@ -32,6 +41,9 @@ pub use environment::{
 pub use error::CoreError;
 pub use input::{ActuatorCommand, ControlInput, InputLimits, saturate_demand, saturate_direction};
 pub use integrate::{DormandPrince45, DormandPrinceSettings, Rk4};
+pub use kinematics::{Attitude, EarthRates};
+pub use nominal::NominalModel;
+pub use sliding::{SlidingFrame, body_state_inputs};
 pub use state::StateVector;
 pub use tunable::{Encoding, PARAMS_FILE_METADATA_KEYS, ParamBound};
 pub use types::*;

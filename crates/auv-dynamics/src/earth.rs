@@ -12,8 +12,8 @@
 //! represented (the controllers' nominal model).
 
 use crate::Remus;
-use crate::kinematics::{j_dot, j_inverse, j_matrix, rotation_zyx, skew};
-use auv_core::{Eta, Mat3, Mat6, Nu, Tau, Vec3};
+use auv_core::kinematics::{j_dot, j_inverse, j_matrix, rotation_zyx, skew};
+use auv_core::{Eta, Mat3, Mat6, NominalModel, Nu, Tau, Vec3};
 
 /// Coriolis–centripetal matrix of a 6×6 mass matrix M = [[M11, M12], [M21, M22]]:
 /// C(ν) = [[0, −S(M11ν₁ + M12ν₂)], [−S(M11ν₁ + M12ν₂), −S(M21ν₁ + M22ν₂)]]
@@ -121,11 +121,9 @@ impl EarthFixed {
 
 /// G(ζ) of eq. (8), η̈ = G(ζ) + R(ζ)τ + D(t), computed without forming M_η:
 /// G = −M_η⁻¹(C_η + D_η)η̇ − M_η⁻¹ g_η = J̇ν + J M⁻¹(−C(ν)ν − D(ν)ν − g(η)).
+/// It is [`NominalModel::lumped_g`] of `model` (one implementation).
 pub fn lumped_g(model: &Remus, eta: &Eta, nu: &Nu) -> Tau {
-    let r = rotation_zyx(eta[3], eta[4], eta[5]);
-    let gb = Vec3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)]);
-    let free = model.free_forces(nu, &gb);
-    j_dot(eta, nu) * nu + j_matrix(eta) * (model.mass_matrix_inv() * free)
+    NominalModel::lumped_g(model, eta, nu)
 }
 
 /// R(ζ) = J(η) M⁻¹ of eq. (8).

@@ -12,11 +12,11 @@
 //! 1e-6 over 20 s (see the tests).
 
 use crate::Remus;
-use crate::kinematics::{
+use auv_core::ControlInput;
+use auv_core::kinematics::{
     euler_from_rotation, euler_rate_matrix, quaternion_from_euler, quaternion_rate,
     rotation_from_quaternion, rotation_zyx, unwrap_near,
 };
-use auv_core::ControlInput;
 use auv_core::{
     Environment, Eta, Mat3, Nu, StateVector, Tau, Vec3, Vec12, VehicleDynamics, VehicleSnapshot,
 };

@@ -18,6 +18,9 @@
 //!   [`QuaternionForm`] (13 states, attitude as a unit quaternion: no trigonometry and no
 //!   singularity in the integrator; the fast path);
 //! * [`earth`]: the earth-fixed form of eqs. (6)–(8): M_η, C_η, D_η, g_η, G(ζ), R(ζ);
+//! * `Remus` implements [`auv_core::NominalModel`], so every model-based controller can use
+//!   it as its nominal model; the kinematics are vehicle-independent and live in
+//!   [`auv_core::kinematics`] ([`kinematics`] re-exports the paths used elsewhere);
 //! * [`sim`]: fixed-step open-loop runs.
 //!
 //! Sign conventions (Prestero): a positive rudder angle δr produces +Y at the tail and a
@@ -29,6 +32,7 @@ mod error;
 pub mod forms;
 pub mod kinematics;
 mod model;
+mod nominal;
 mod params;
 pub mod sim;
 

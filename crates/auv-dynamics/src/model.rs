@@ -1,7 +1,7 @@
 //! The REMUS model: constant mass matrix (eq. A.1) and the force sums ΣX…ΣN.
 
-use crate::kinematics::skew;
 use crate::{DynamicsError, RemusParams};
+use auv_core::kinematics::skew;
 use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 use auv_core::{Environment, Mat3, Mat6, Nu, Tau, Vec3};
 use nalgebra::Matrix3;
@@ -575,7 +575,7 @@ pub fn body_current(nu: &Nu, rot: &Mat3, env: &Environment) -> BodyCurrent {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kinematics::rotation_zyx;
+    use auv_core::kinematics::rotation_zyx;
 
     /// The fused kernel under a current, and the pre-summed forcing entry point, equal the
     /// explicit force sums to rounding.

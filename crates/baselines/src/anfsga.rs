@@ -26,11 +26,9 @@ use crate::BaselineError;
 use crate::fuzzy::{Firing, MAX_RULES, RuleBase, gaussian_grid, switching_rule_base};
 use crate::params_table::impl_param_vector;
 use auv_core::{
-    ControlInput, ControlOutput, Controller, Encoding, Eta, Mat6, Measurement, ParamBound,
-    Reference, Tau, Vec3, saturate_demand, tracking_error,
+    Attitude, ControlInput, ControlOutput, Controller, Encoding, Mat6, Measurement, NominalModel,
+    ParamBound, Reference, SlidingFrame, Tau, body_state_inputs, saturate_demand,
 };
-use auv_dynamics::Remus;
-use auv_dynamics::kinematics::Attitude;
 
 /// One DOF's tunable parameters (spec §3.3 table).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -317,11 +315,11 @@ pub struct AnfsgaController {
 impl AnfsgaController {
     /// A controller with parameters `params` (checked against their bounds), settings
     /// (checked), and the nominal model whose mass matrix M₀ it uses — its only model
-    /// knowledge.
-    pub fn new(
+    /// knowledge (any [`NominalModel`]; `auv_dynamics::Remus` for the REMUS 100).
+    pub fn new<N: NominalModel + ?Sized>(
         params: AnfsgaParams,
         settings: AnfsgaSettings,
-        nominal: &Remus,
+        nominal: &N,
     ) -> Result<Self, BaselineError> {
         AnfsgaParams::from_vector(&params.to_vector())?;
         settings.validate()?;
@@ -380,19 +378,11 @@ impl Controller for AnfsgaController {
     fn control(&mut self, t: f64, m: &Measurement, reference: &dyn Reference) -> ControlOutput {
         let st = &self.settings;
         let dt = st.period;
-        // 1. Kinematics at the measured attitude.
+        // 1.–3. Kinematics at the measured attitude, errors, sliding variables s = ė + λe.
+        let lambda = std::array::from_fn(|j| self.params.dof[j].lambda);
         let att = Attitude::new(m.eta[3], m.eta[4], m.eta[5]);
-        let (r, tm) = (&att.r, &att.t);
-        let rates = att.earth_rates(&m.nu);
-        let (body_v, body_w, ang, eta_dot) = (rates.v, rates.w, rates.ang, rates.eta_dot);
-        // 2.–3. Reference, errors, sliding variables s = ė + λe.
-        let rp = reference.at(t);
-        let e = tracking_error(&rp.eta, &m.eta);
-        let e_dot = rp.eta_dot - eta_dot;
-        let mut s = [0.0; 6];
-        for j in 0..6 {
-            s[j] = e_dot[j] + self.params.dof[j].lambda * e[j];
-        }
+        let frame = SlidingFrame::new(att, m, reference.at(t), lambda);
+        let s = *frame.s();
         // 4. Fuzzy approximators: ξ_j and f̂ (centre-average defuzzification, θᵀξ).
         let mut firing = [Firing {
             xi: [0.0; MAX_RULES],
@@ -401,10 +391,7 @@ impl Controller for AnfsgaController {
         let mut f_hat = [0.0; 6];
         match st.inputs {
             ApproximatorInputs::BodyState => {
-                let (u, vv, w) = (m.nu[0], m.nu[1], m.nu[2]);
-                let (p, q, rr) = (m.nu[3], m.nu[4], m.nu[5]);
-                let (phi, theta) = (m.eta[3], m.eta[4]);
-                let raw = [[u, w], [vv, u], [w, u], [phi, p], [theta, q], [rr, vv]];
+                let raw = body_state_inputs(m);
                 let mut a_hat = [0.0; 6];
                 for j in 0..6 {
                     let sc = st.input_scale[j];
@@ -414,19 +401,10 @@ impl Controller for AnfsgaController {
                     a_hat[j] = firing[j].weighted(&self.theta[j]);
                 }
                 // f̂ = J̇ν + J â (kinematics only).
-                let jd_nu = att.j_dot_nu(&body_v, &body_w, &ang);
-                let al = r * Vec3::new(a_hat[0], a_hat[1], a_hat[2]);
-                let aa = tm * Vec3::new(a_hat[3], a_hat[4], a_hat[5]);
-                f_hat = [
-                    jd_nu[0] + al.x,
-                    jd_nu[1] + al.y,
-                    jd_nu[2] + al.z,
-                    jd_nu[3] + aa.x,
-                    jd_nu[4] + aa.y,
-                    jd_nu[5] + aa.z,
-                ];
+                f_hat = frame.lumped_estimate(&a_hat);
             }
             ApproximatorInputs::Errors => {
+                let (e, e_dot) = (frame.e(), frame.e_dot());
                 for j in 0..6 {
                     let sc = st.input_scale[j];
                     firing[j] = self.approximator.firing([e[j] / sc[0], e_dot[j] / sc[1]]);
@@ -436,24 +414,20 @@ impl Controller for AnfsgaController {
         }
         // 5.–6. Fuzzy switching term and desired earth-frame acceleration.
         let mut u_fs = [0.0; 6];
-        let mut a = Eta::zeros();
+        let mut a = frame.reaching_acceleration();
         for j in 0..6 {
             let d = self.params.dof[j];
             u_fs[j] = d.k * st.switching.output([s[j] / d.phi]);
-            a[j] = rp.eta_ddot[j] + d.lambda * e_dot[j] - f_hat[j] + u_fs[j];
+            a[j] = a[j] - f_hat[j] + u_fs[j];
         }
         // 7. τ = M₀ J⁻¹ a.
-        let tau_raw = self.m0 * att.j_inv(&a);
+        let tau_raw = frame.demand(&self.m0, &a);
         // 8. Direction-preserving saturation (a non-finite demand becomes zero, flagged).
         let (tau, rho, saturated) = saturate_demand(&tau_raw, &st.tau_max);
         // 9. Conditional integration: θ adapts only on unsaturated steps.
         if !saturated {
             let drive = match st.inputs {
-                ApproximatorInputs::BodyState => {
-                    let sl = r.transpose() * Vec3::new(s[0], s[1], s[2]);
-                    let sa = tm.transpose() * Vec3::new(s[3], s[4], s[5]);
-                    [sl.x, sl.y, sl.z, sa.x, sa.y, sa.z]
-                }
+                ApproximatorInputs::BodyState => frame.adaptation_drive(),
                 ApproximatorInputs::Errors => s,
             };
             let (sigma, bound) = (st.sigma, st.theta_max);
@@ -482,6 +456,7 @@ impl Controller for AnfsgaController {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use auv_dynamics::Remus;
 
     #[test]
     fn the_embedded_tuned_file_is_valid_and_records_its_command() {

@@ -33,11 +33,10 @@ use crate::anfsga::{non_negative, positive, validate_common};
 use crate::fuzzy::{MAX_RULES, RuleBase, gaussian_grid};
 use crate::params_table::impl_param_vector;
 use auv_core::{
-    ControlInput, ControlOutput, Controller, Encoding, Eta, Mat6, Measurement, ParamBound,
-    Reference, Tau, Vec3, saturate_demand, tracking_error,
+    Attitude, ControlInput, ControlOutput, Controller, Encoding, Mat6, Measurement, NominalModel,
+    ParamBound, Reference, SlidingFrame, Tau, saturate_demand,
 };
-use auv_dynamics::Remus;
-use auv_dynamics::kinematics::Attitude;
+use std::sync::Arc;
 
 /// One DOF's parameters (spec §3.4 table; bounds ours, for the "fair tuning" option).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -218,7 +217,7 @@ pub struct AnfsmcDiagnostics {
 pub struct AnfsmcController {
     params: AnfsmcParams,
     settings: AnfsmcSettings,
-    nominal: Remus,
+    nominal: Arc<dyn NominalModel>,
     m0: Mat6,
     rules: RuleBase<2>,
     w0: [[f64; MAX_RULES]; 6],
@@ -231,11 +230,12 @@ pub struct AnfsmcController {
 
 impl AnfsmcController {
     /// A controller with parameters `params` (checked), settings (checked) and the nominal
-    /// model used in the equivalent control (M₀, C₀ν + D₀ν + g₀).
-    pub fn new(
+    /// model used in the equivalent control (M₀, C₀ν + D₀ν + g₀): any [`NominalModel`]
+    /// (`auv_dynamics::Remus` for the REMUS 100), cloned.
+    pub fn new<N: NominalModel + Clone + 'static>(
         params: AnfsmcParams,
         settings: AnfsmcSettings,
-        nominal: &Remus,
+        nominal: &N,
     ) -> Result<Self, BaselineError> {
         AnfsmcParams::from_vector(&params.to_vector())?;
         settings.validate()?;
@@ -258,7 +258,7 @@ impl AnfsmcController {
         Ok(Self {
             params,
             settings,
-            nominal: nominal.clone(),
+            nominal: Arc::new(nominal.clone()),
             m0: *nominal.mass_matrix(),
             rules,
             w0,
@@ -312,19 +312,11 @@ impl Controller for AnfsmcController {
     fn control(&mut self, t: f64, m: &Measurement, reference: &dyn Reference) -> ControlOutput {
         let st = &self.settings;
         let dt = st.period;
-        // 1. Kinematics.
+        // 1.–3. Kinematics, errors, s = ė + λe, and the filtered difference ṡ.
+        let lambda = std::array::from_fn(|j| self.params.dof[j].lambda);
         let att = Attitude::new(m.eta[3], m.eta[4], m.eta[5]);
-        let r = &att.r;
-        let rates = att.earth_rates(&m.nu);
-        let (body_v, body_w, ang, eta_dot) = (rates.v, rates.w, rates.ang, rates.eta_dot);
-        // 2.–3. Reference, errors, s, and the filtered difference ṡ.
-        let rp = reference.at(t);
-        let e = tracking_error(&rp.eta, &m.eta);
-        let e_dot = rp.eta_dot - eta_dot;
-        let mut s = [0.0; 6];
-        for j in 0..6 {
-            s[j] = e_dot[j] + self.params.dof[j].lambda * e[j];
-        }
+        let frame = SlidingFrame::new(att, m, reference.at(t), lambda);
+        let s = *frame.s();
         if self.started {
             let alpha = dt / (st.sdot_filter_tau + dt);
             for j in 0..6 {
@@ -340,7 +332,7 @@ impl Controller for AnfsmcController {
         //    by the partitions themselves).
         let mut xi = [[0.0; MAX_RULES]; 6];
         let mut u_nf = [0.0; 6];
-        let mut a = Eta::zeros();
+        let mut a = frame.reaching_acceleration();
         for j in 0..6 {
             let d = self.params.dof[j];
             let f = self
@@ -348,13 +340,13 @@ impl Controller for AnfsmcController {
                 .firing([s[j] / d.phi_s, self.s_dot[j] / d.phi_sdot]);
             u_nf[j] = f.weighted(&self.w[j]);
             xi[j] = f.xi;
-            a[j] = rp.eta_ddot[j] + d.lambda * e_dot[j] + u_nf[j];
+            a[j] += u_nf[j];
         }
         // 5. Equivalent control from the nominal model plus hitting term:
         //    τ = M₀J⁻¹(η̈_d + Λė − J̇ν + u_nf) − (−C₀ν − D₀ν − g₀).
-        a -= att.j_dot_nu(&body_v, &body_w, &ang);
-        let gb = Vec3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)]);
-        let tau_raw = self.m0 * att.j_inv(&a) - self.nominal.free_forces(&m.nu, &gb);
+        a -= frame.j_dot_nu();
+        let gb = frame.attitude().gravity_body();
+        let tau_raw = frame.demand(&self.m0, &a) - self.nominal.free_forces(&m.nu, &gb);
         // 6. Direction-preserving saturation (a non-finite demand becomes zero, flagged).
         let (tau, rho, saturated) = saturate_demand(&tau_raw, &st.tau_max);
         // 7. Conditional integration: the consequents adapt only on unsaturated steps.
@@ -385,6 +377,7 @@ impl Controller for AnfsmcController {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use auv_dynamics::Remus;
 
     #[test]
     fn names_bounds_and_defaults() {

@@ -12,14 +12,15 @@
 //! τ ← τ/ρ if ρ > 1. It has no internal state.
 //!
 //! G(ζ) = J̇ν + J M⁻¹(−C(ν)ν − D(ν)ν − g(η)) is `auv_dynamics::earth::lumped_g`, evaluated
-//! here with the trigonometric functions computed once per step (tested equal).
+//! here with R, T, T⁻¹ and Ṫ from one [`Attitude`] per step, the controllers' trigonometry
+//! (tested equal).
 
 use crate::ExperimentError;
 use auv_core::{
-    ControlInput, ControlOutput, Controller, Measurement, Reference, Tau, Vec3, tracking_error,
+    Attitude, ControlInput, ControlOutput, Controller, Measurement, Reference, Tau, Vec3,
+    tracking_error,
 };
 use auv_dynamics::Remus;
-use nalgebra::Matrix3;
 
 /// Exact-model computed-torque controller (see the module docs).
 #[derive(Debug, Clone)]
@@ -79,45 +80,14 @@ impl ComputedTorque {
     pub fn raw_command(&self, t: f64, measured: &Measurement, reference: &dyn Reference) -> Tau {
         let r = reference.at(t);
         let (eta, nu) = (&measured.eta, &measured.nu);
-        let (sphi, cphi) = eta[3].sin_cos();
-        let (sth, cth) = eta[4].sin_cos();
-        let (spsi, cpsi) = eta[5].sin_cos();
-        let tth = sth / cth;
-        #[rustfmt::skip]
-        let rot = Matrix3::new(
-            cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth,
-            spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi,
-            -sth, cth * sphi, cth * cphi,
-        );
-        #[rustfmt::skip]
-        let tmat = Matrix3::new(
-            1.0, sphi * tth, cphi * tth,
-            0.0, cphi, -sphi,
-            0.0, sphi / cth, cphi / cth,
-        );
-        #[rustfmt::skip]
-        let tinv = Matrix3::new(
-            1.0, 0.0, -sth,
-            0.0, cphi, cth * sphi,
-            0.0, -sphi, cth * cphi,
-        );
+        let att = Attitude::new(eta[3], eta[4], eta[5]);
+        let (rot, tmat, tinv) = (&att.r, &att.t, &att.t_inv);
         let v1 = Vec3::new(nu[0], nu[1], nu[2]);
         let w = Vec3::new(nu[3], nu[4], nu[5]);
         let rates = tmat * w;
-        let (phid, thd) = (rates.x, rates.y);
-        let c2 = cth * cth;
-        #[rustfmt::skip]
-        let tdot = Matrix3::new(
-            0.0, cphi * tth, -sphi * tth,
-            0.0, -sphi, -cphi,
-            0.0, cphi / cth, -sphi / cth,
-        ) * phid + Matrix3::new(
-            0.0, sphi / c2, cphi / c2,
-            0.0, 0.0, 0.0,
-            0.0, sphi * sth / c2, cphi * sth / c2,
-        ) * thd;
+        let tdot = att.t_dot(rates.x, rates.y);
         // G = J̇ν + J M⁻¹ (free forces); J̇ν = [R (ω × ν₁); Ṫ ω].
-        let gb = Vec3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
+        let gb = att.gravity_body();
         let a = self.model.mass_matrix_inv() * self.model.free_forces(nu, &gb);
         let g_lin = rot * (w.cross(&v1) + Vec3::new(a[0], a[1], a[2]));
         let g_ang = tdot * w + tmat * Vec3::new(a[3], a[4], a[5]);

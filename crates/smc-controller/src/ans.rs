@@ -1,14 +1,14 @@
-//! The ANS controller: one control step in the normative order of controllers spec §1.7.
+//! The ANS controller: one control step of paper eqs. (9)–(20) on the shared sliding-mode
+//! skeleton ([`auv_core::SlidingFrame`]).
 
 use crate::gains::{GainFormula, N2_COEFFICIENT_PROOF, StGains, n1, n2, st_gains};
 use crate::{AnsError, AnsParams};
 use auv_core::{
-    ControlInput, ControlOutput, Controller, Eta, Mat6, Measurement, Reference, Tau, Vec3,
-    saturate_demand,
+    Attitude, ControlInput, ControlOutput, Controller, Mat6, Measurement, NominalModel, Reference,
+    SlidingFrame, Tau, body_state_inputs, saturate_demand,
 };
-use auv_dynamics::Remus;
-use auv_dynamics::kinematics::{Attitude, tracking_error_fast};
 use rbf_network::{AdaptationLaw, Grid2Network};
+use std::sync::Arc;
 
 /// Gaussian nodes per network input: each network is a `RBF_NODES` × `RBF_NODES` grid.
 pub const RBF_NODES: usize = 5;
@@ -211,7 +211,7 @@ pub struct AnsController {
     gains: [StGains; 6],
     laws: [AdaptationLaw; 6],
     m0: Mat6,
-    nominal: Remus,
+    nominal: Arc<dyn NominalModel>,
     nets: [Grid2Network<RBF_NODES>; 6],
     /// 1 / `settings.input_scale` (a product per input instead of a division).
     inv_scale: [[f64; 2]; 6],
@@ -221,11 +221,13 @@ pub struct AnsController {
 
 impl AnsController {
     /// A controller with parameters `params`, settings, and the nominal model whose mass
-    /// matrix M₀ (eq. A.1) it uses — the only model knowledge of the paper's law.
-    pub fn new(
+    /// matrix M₀ (paper eq. (1)) it uses — the only model knowledge of the paper's law
+    /// (with [`AnsSettings::nominal_feedforward`], also its G₀ of paper eq. (8)). Any
+    /// [`NominalModel`] will do (`auv_dynamics::Remus` for the REMUS 100); it is cloned.
+    pub fn new<N: NominalModel + Clone + 'static>(
         params: AnsParams,
         settings: AnsSettings,
-        nominal: &Remus,
+        nominal: &N,
     ) -> Result<Self, AnsError> {
         settings.validate()?;
         AnsParams::from_vector(&params.to_vector())?;
@@ -243,7 +245,7 @@ impl AnsController {
             gains,
             laws,
             m0: *nominal.mass_matrix(),
-            nominal: nominal.clone(),
+            nominal: Arc::new(nominal.clone()),
             nets: std::array::from_fn(|_| net.clone()),
             inv_scale: settings.input_scale.map(|sc| sc.map(|v| 1.0 / v)),
             beta: [0.0; 6],
@@ -300,48 +302,28 @@ impl Controller for AnsController {
     fn control(&mut self, t: f64, m: &Measurement, reference: &dyn Reference) -> ControlOutput {
         let st = &self.settings;
         let dt = st.period;
-        // 1. Kinematics at the measured attitude.
+        // 1.–3. Kinematics at the measured attitude, errors and s = ė + Ce (paper eq. (9)).
+        let lambda = std::array::from_fn(|j| self.params.dof[j].c);
         let att = Attitude::new_fast(m.eta[3], m.eta[4], m.eta[5]);
-        let (r, tm) = (&att.r, &att.t);
-        let rates = att.earth_rates(&m.nu);
-        let (body_v, body_w, ang, eta_dot) = (rates.v, rates.w, rates.ang, rates.eta_dot);
-        // 2.–3. Reference, errors and sliding variables (eq. 9).
-        let rp = reference.at(t);
-        let e = tracking_error_fast(&rp.eta, &m.eta);
-        let e_dot = rp.eta_dot - eta_dot;
-        let mut s = [0.0; 6];
-        for j in 0..6 {
-            s[j] = e_dot[j] + self.params.dof[j].c * e[j];
-        }
-        // 4. RBF estimate of the lumped term (eqs. 11–12).
+        let frame = SlidingFrame::new(att, m, reference.at(t), lambda);
+        let s = *frame.s();
+        // 4. RBF estimate of the lumped term (paper eqs. (11)–(12)).
         let mut f_hat = [0.0; 6];
         let mut body_acc = [0.0; 6];
         if st.rbf {
             match st.rbf_inputs {
                 RbfInputs::BodyState => {
-                    let (u, vv, w) = (m.nu[0], m.nu[1], m.nu[2]);
-                    let (p, q, rr) = (m.nu[3], m.nu[4], m.nu[5]);
-                    let (phi, theta) = (m.eta[3], m.eta[4]);
-                    let inputs = [[u, w], [vv, u], [w, u], [phi, p], [theta, q], [rr, vv]];
+                    let inputs = body_state_inputs(m);
                     for j in 0..6 {
                         let sc = self.inv_scale[j];
                         let x = [inputs[j][0] * sc[0], inputs[j][1] * sc[1]];
                         body_acc[j] = self.nets[j].evaluate(x[0], x[1]);
                     }
                     // Ĝ = J̇ν + J â (kinematics only; â from the networks).
-                    let jd_nu = att.j_dot_nu(&body_v, &body_w, &ang);
-                    let al = r * Vec3::new(body_acc[0], body_acc[1], body_acc[2]);
-                    let aa = tm * Vec3::new(body_acc[3], body_acc[4], body_acc[5]);
-                    f_hat = [
-                        jd_nu[0] + al.x,
-                        jd_nu[1] + al.y,
-                        jd_nu[2] + al.z,
-                        jd_nu[3] + aa.x,
-                        jd_nu[4] + aa.y,
-                        jd_nu[5] + aa.z,
-                    ];
+                    f_hat = frame.lumped_estimate(&body_acc);
                 }
                 RbfInputs::SlidingRate | RbfInputs::Errors => {
+                    let (e, e_dot, eta_dot) = (frame.e(), frame.e_dot(), &frame.rates().eta_dot);
                     for j in 0..6 {
                         let sc = self.inv_scale[j];
                         let raw = if st.rbf_inputs == RbfInputs::SlidingRate {
@@ -356,10 +338,9 @@ impl Controller for AnsController {
             }
         }
         let mut q = [0.0; 6];
-        let mut v = Eta::zeros();
+        let mut v = frame.reaching_acceleration();
         for j in 0..6 {
-            let c = self.params.dof[j].c;
-            // 5. Robust term Q (eq. 13).
+            // 5. Robust term Q (paper eq. (13)).
             let k1 = self.gains[j].k1;
             q[j] = match st.robust {
                 RobustTerm::SuperTwisting => -k1 * n1(s[j]) + self.beta[j],
@@ -367,14 +348,14 @@ impl Controller for AnsController {
                     -k1 * ((s[j] / thickness).clamp(-1.0, 1.0) + s[j])
                 }
             };
-            // 6. Desired earth-frame acceleration.
-            v[j] = rp.eta_ddot[j] + c * e_dot[j] - f_hat[j] - q[j];
+            // 6. Desired earth-frame acceleration η̈_d + Cė − f̂ − Q (paper eq. (10)).
+            v[j] = v[j] - f_hat[j] - q[j];
         }
         if st.nominal_feedforward {
-            v -= auv_dynamics::earth::lumped_g(&self.nominal, &m.eta, &m.nu);
+            v -= self.nominal.lumped_g(&m.eta, &m.nu);
         }
-        // 7. τ = M₀ J⁻¹ v (eq. 10 with Jᵀ M_η = M₀ J⁻¹).
-        let tau_raw = self.m0 * att.j_inv(&v);
+        // 7. τ = M₀ J⁻¹ v (paper eq. (10) with Jᵀ M_η = M₀ J⁻¹).
+        let tau_raw = frame.demand(&self.m0, &v);
         // 8. Direction-preserving saturation (a non-finite demand is replaced by zero).
         let (tau, rho, saturated) = saturate_demand(&tau_raw, &st.tau_max);
         // 9. Conditional integration (anti-windup): β and Ŵ move only on unsaturated steps.
@@ -388,11 +369,7 @@ impl Controller for AnsController {
                 // Ŵ̇ = −γ(σ_j h + σŴ) with σ_j = s_j, or (Jᵀs)_j for body-frame networks
                 // (then V = ½sᵀs + Σ W̃ᵀW̃/2γ gives V̇ = sᵀQ − …, controllers spec §1.4).
                 let drive = match st.rbf_inputs {
-                    RbfInputs::BodyState => {
-                        let sl = r.transpose() * Vec3::new(s[0], s[1], s[2]);
-                        let sa = tm.transpose() * Vec3::new(s[3], s[4], s[5]);
-                        [sl.x, sl.y, sl.z, sa.x, sa.y, sa.z]
-                    }
+                    RbfInputs::BodyState => frame.adaptation_drive(),
                     _ => s,
                 };
                 for j in 0..6 {

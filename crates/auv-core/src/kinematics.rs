@@ -1,0 +1,485 @@
+//! Vehicle-independent kinematics: NED earth frame, body frame, ZYX Euler angles and unit
+//! quaternions.
+//!
+//! η = [x, y, z, φ, θ, ψ], ν = [u, v, w, p, q, r], η̇ = J(η) ν with J = diag(R(Θ), T(Θ))
+//! (Fossen 2011, eq. 2.40; the paper's J_η of paper eq. (6)). Nothing here knows a vehicle:
+//! every model and every controller of the workspace shares these functions.
+//!
+//! The free functions ([`rotation_zyx`], [`j_matrix`], [`j_inverse`], [`j_dot`], …) evaluate
+//! `f64::sin_cos`; the vehicle models integrate with them. [`Attitude`] is the controllers'
+//! one evaluation per step of R, T and T⁻¹ at the measured attitude.
+
+use crate::{Eta, Mat3, Mat6, Nu, Vec3};
+use nalgebra::{Vector4, matrix};
+
+pub use crate::environment::euler_from_rotation;
+
+/// Skew-symmetric matrix S(a), with S(a) b = a × b.
+#[inline]
+pub fn skew(a: &Vec3) -> Mat3 {
+    matrix![0.0, -a.z, a.y; a.z, 0.0, -a.x; -a.y, a.x, 0.0]
+}
+
+/// Rotation body → NED for ZYX Euler angles, R = R_z(ψ) R_y(θ) R_x(φ) (Fossen 2011, eq. 2.18).
+#[inline]
+pub fn rotation_zyx(phi: f64, theta: f64, psi: f64) -> Mat3 {
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    let (spsi, cpsi) = psi.sin_cos();
+    rotation_sc(sphi, cphi, sth, cth, spsi, cpsi)
+}
+
+/// R(Θ) from the sines and cosines of φ, θ, ψ.
+#[inline(always)]
+fn rotation_sc(sphi: f64, cphi: f64, sth: f64, cth: f64, spsi: f64, cpsi: f64) -> Mat3 {
+    matrix![
+        cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth;
+        spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi;
+        -sth, cth * sphi, cth * cphi
+    ]
+}
+
+/// Euler-angle rate matrix T(Θ), Θ̇ = T(Θ) ω (Fossen 2011, eq. 2.29). Singular at θ = ±π/2.
+#[inline]
+pub fn euler_rate_matrix(phi: f64, theta: f64) -> Mat3 {
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    rate_sc(sphi, cphi, sth, cth)
+}
+
+/// T(Θ) from the sines and cosines of φ, θ.
+#[inline(always)]
+fn rate_sc(sphi: f64, cphi: f64, sth: f64, cth: f64) -> Mat3 {
+    let tth = sth / cth;
+    matrix![
+        1.0, sphi * tth, cphi * tth;
+        0.0, cphi, -sphi;
+        0.0, sphi / cth, cphi / cth
+    ]
+}
+
+/// Inverse of T(Θ): ω = T(Θ)⁻¹ Θ̇ (Fossen 2011, eq. 2.28); defined everywhere.
+#[inline]
+pub fn euler_rate_matrix_inv(phi: f64, theta: f64) -> Mat3 {
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    rate_inv_sc(sphi, cphi, sth, cth)
+}
+
+/// T(Θ)⁻¹ from the sines and cosines of φ, θ.
+#[inline(always)]
+fn rate_inv_sc(sphi: f64, cphi: f64, sth: f64, cth: f64) -> Mat3 {
+    matrix![
+        1.0, 0.0, -sth;
+        0.0, cphi, cth * sphi;
+        0.0, -sphi, cth * cphi
+    ]
+}
+
+/// The 6-DOF kinematic transformation J(η) = diag(R(Θ), T(Θ)) (the paper's J_η, eq. 6).
+pub fn j_matrix(eta: &Eta) -> Mat6 {
+    let mut j = Mat6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&rotation_zyx(eta[3], eta[4], eta[5]));
+    j.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&euler_rate_matrix(eta[3], eta[4]));
+    j
+}
+
+/// J(η)⁻¹ = diag(Rᵀ, T⁻¹).
+pub fn j_inverse(eta: &Eta) -> Mat6 {
+    let mut j = Mat6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&rotation_zyx(eta[3], eta[4], eta[5]).transpose());
+    j.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&euler_rate_matrix_inv(eta[3], eta[4]));
+    j
+}
+
+/// J̇(η, ν) = dJ/dt along the motion: Ṙ = R S(ω) and Ṫ = ∂T/∂φ φ̇ + ∂T/∂θ θ̇
+/// (needed by C_η of eq. 6).
+pub fn j_dot(eta: &Eta, nu: &Nu) -> Mat6 {
+    let (phi, theta) = (eta[3], eta[4]);
+    let omega = Vec3::new(nu[3], nu[4], nu[5]);
+    let r = rotation_zyx(phi, theta, eta[5]);
+    let t = euler_rate_matrix(phi, theta);
+    let rates = t * omega;
+    let (phid, thetad) = (rates.x, rates.y);
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    let tth = sth / cth;
+    let c2 = cth * cth;
+    let dt_dphi = matrix![
+        0.0, cphi * tth, -sphi * tth;
+        0.0, -sphi, -cphi;
+        0.0, cphi / cth, -sphi / cth
+    ];
+    let dt_dtheta = matrix![
+        0.0, sphi / c2, cphi / c2;
+        0.0, 0.0, 0.0;
+        0.0, sphi * sth / c2, cphi * sth / c2
+    ];
+    let mut jd = Mat6::zeros();
+    jd.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(r * skew(&omega)));
+    jd.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(dt_dphi * phid + dt_dtheta * thetad));
+    jd
+}
+
+/// Unit quaternion q = [η, ε₁, ε₂, ε₃] (scalar first, Fossen's convention) from ZYX Euler
+/// angles (Fossen 2011, eq. 2.61 via the rotation matrix, computed directly).
+pub fn quaternion_from_euler(phi: f64, theta: f64, psi: f64) -> Vector4<f64> {
+    let (sp, cp) = (0.5 * phi).sin_cos();
+    let (st, ct) = (0.5 * theta).sin_cos();
+    let (ss, cs) = (0.5 * psi).sin_cos();
+    Vector4::new(
+        cs * ct * cp + ss * st * sp,
+        cs * ct * sp - ss * st * cp,
+        cs * st * cp + ss * ct * sp,
+        ss * ct * cp - cs * st * sp,
+    )
+}
+
+/// Rotation body → NED of a unit quaternion, R(q) = I + 2η S(ε) + 2 S(ε)² (Fossen 2011, eq. 2.63).
+/// The quaternion is used as given (it should be unit norm).
+#[inline(always)]
+pub fn rotation_from_quaternion(q: &Vector4<f64>) -> Mat3 {
+    let (e0, e1, e2, e3) = (q[0], q[1], q[2], q[3]);
+    let (e11, e22, e33) = (e1 * e1, e2 * e2, e3 * e3);
+    let (e12, e13, e23) = (e1 * e2, e1 * e3, e2 * e3);
+    let (e01, e02, e03) = (e0 * e1, e0 * e2, e0 * e3);
+    matrix![
+        1.0 - 2.0 * (e22 + e33), 2.0 * (e12 - e03), 2.0 * (e13 + e02);
+        2.0 * (e12 + e03), 1.0 - 2.0 * (e11 + e33), 2.0 * (e23 - e01);
+        2.0 * (e13 - e02), 2.0 * (e23 + e01), 1.0 - 2.0 * (e11 + e22)
+    ]
+}
+
+/// Quaternion kinematics q̇ = T_q(q) ω = ½ [−εᵀω; ηω + ε × ω] (Fossen 2011, eq. 2.78).
+#[inline(always)]
+pub fn quaternion_rate(q: &Vector4<f64>, w: &Vec3) -> Vector4<f64> {
+    let (e0, e1, e2, e3) = (q[0], q[1], q[2], q[3]);
+    Vector4::new(
+        -0.5 * (e1 * w.x + e2 * w.y + e3 * w.z),
+        0.5 * (e0 * w.x + e2 * w.z - e3 * w.y),
+        0.5 * (e0 * w.y + e3 * w.x - e1 * w.z),
+        0.5 * (e0 * w.z + e1 * w.y - e2 * w.x),
+    )
+}
+
+/// Unwraps `angle` (in (−π, π]) to the branch closest to `previous`.
+#[inline]
+pub fn unwrap_near(angle: f64, previous: f64) -> f64 {
+    use std::f64::consts::TAU;
+    angle + TAU * ((previous - angle) / TAU).round()
+}
+
+/// Largest |x| that [`fast_sin_cos`] reduces itself (larger arguments go to `f64::sin_cos`).
+const FAST_SIN_COS_LIMIT: f64 = 1.0e5;
+
+/// (sin x, cos x) without a libm call for |x| ≤ [`FAST_SIN_COS_LIMIT`] (beyond it, and for
+/// non-finite x, `f64::sin_cos`).
+///
+/// Method (fdlibm's kernels, Sun Microsystems 1993): n = round(2x/π) by the 1.5·2⁵² trick;
+/// r = (x − n·π/2₁) − n·π/2₁ₜ with π/2₁ of 33 bits (n·π/2₁ exact for |n| < 2²⁰); the
+/// degree-13 odd `__kernel_sin` and degree-14 even `__kernel_cos` polynomials on
+/// |r| ≤ π/4 (their Remez coefficients, fdlibm's 1 − r²/2 split for cos); the quadrant
+/// n mod 4 swaps and negates. Measured error (test `fast_sin_cos_matches_libm`,
+/// 10⁶ arguments on [−100, 100] and 10⁵ on [−10⁵, 10⁵]): ≤ 2.3e-16 absolute, i.e. within
+/// about 1 ulp of the result for results near ±1.
+// fdlibm's constants are quoted with all the digits it prints.
+//
+// Not part of the API (hidden): public only so that `auv_dynamics::kinematics` can re-export
+// it for the paper's case-1 reference until one shared fast-math module holds it.
+#[allow(clippy::excessive_precision)]
+#[doc(hidden)]
+#[inline]
+pub fn fast_sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > FAST_SIN_COS_LIMIT || x.is_nan() {
+        return x.sin_cos();
+    }
+    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2⁵²
+    const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17e0;
+    const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
+    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    let nf = x * TWO_OVER_PI + ROUND;
+    let quadrant = nf.to_bits() & 3;
+    let n = nf - ROUND;
+    let r = (x - n * PIO2_1) - n * PIO2_1T;
+    let z = r * r;
+    let z2 = z * z;
+    // sin r = r + r³(S1 + z(S2 + …)), split for a shorter dependency chain.
+    let ps = (S2 + z * S3) + z2 * ((S4 + z * S5) + z2 * S6);
+    let sin_r = r + (z * r) * (S1 + z * ps);
+    // cos r = w + (((1 − w) − z/2) + z·z·C(z)) with w = 1 − z/2.
+    let pc = (C1 + z * C2) + z2 * ((C3 + z * C4) + z2 * (C5 + z * C6));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    let cos_r = w + (((1.0 - w) - hz) + z * (z * pc));
+    let (s, c) = if quadrant & 1 == 0 {
+        (sin_r, cos_r)
+    } else {
+        (cos_r, -sin_r)
+    };
+    if quadrant & 2 == 0 { (s, c) } else { (-s, -c) }
+}
+
+/// The measured body velocities and the earth-frame rate they give ([`Attitude::earth_rates`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EarthRates {
+    /// Body linear velocity v = (u, v, w).
+    pub v: Vec3,
+    /// Body angular velocity ω = (p, q, r).
+    pub w: Vec3,
+    /// Euler-angle rates T(Θ)ω = (φ̇, θ̇, ψ̇).
+    pub ang: Vec3,
+    /// η̇ = J(η)ν.
+    pub eta_dot: Eta,
+}
+
+/// R(Θ), T(Θ), T(Θ)⁻¹ of one attitude from one evaluation of the six sin/cos (for a
+/// controller step that needs all three, and J̇ν, at the same attitude).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Attitude {
+    /// R(Θ), body → NED.
+    pub r: Mat3,
+    /// T(Θ), Θ̇ = T(Θ) ω.
+    pub t: Mat3,
+    /// T(Θ)⁻¹.
+    pub t_inv: Mat3,
+    sphi: f64,
+    cphi: f64,
+    sth: f64,
+    cth: f64,
+}
+
+impl Attitude {
+    /// R(Θ), T(Θ), T(Θ)⁻¹ (Fossen 2011, eqs. 2.18, 2.28–2.29).
+    #[inline]
+    pub fn new(phi: f64, theta: f64, psi: f64) -> Self {
+        let (sphi, cphi) = phi.sin_cos();
+        let (sth, cth) = theta.sin_cos();
+        let (spsi, cpsi) = psi.sin_cos();
+        Self::from_sin_cos(sphi, cphi, sth, cth, spsi, cpsi)
+    }
+
+    /// As [`Attitude::new`], with the sines and cosines from [`fast_sin_cos`] (≤ 2.3e-16 off
+    /// of `f64::sin_cos`, no libm call): for controllers' inner loops.
+    #[inline]
+    pub fn new_fast(phi: f64, theta: f64, psi: f64) -> Self {
+        let (sphi, cphi) = fast_sin_cos(phi);
+        let (sth, cth) = fast_sin_cos(theta);
+        let (spsi, cpsi) = fast_sin_cos(psi);
+        Self::from_sin_cos(sphi, cphi, sth, cth, spsi, cpsi)
+    }
+
+    /// From the sines and cosines of φ, θ, ψ.
+    #[inline(always)]
+    pub fn from_sin_cos(sphi: f64, cphi: f64, sth: f64, cth: f64, spsi: f64, cpsi: f64) -> Self {
+        Self {
+            r: rotation_sc(sphi, cphi, sth, cth, spsi, cpsi),
+            t: rate_sc(sphi, cphi, sth, cth),
+            t_inv: rate_inv_sc(sphi, cphi, sth, cth),
+            sphi,
+            cphi,
+            sth,
+            cth,
+        }
+    }
+
+    /// J(η)⁻¹ a = [Rᵀ a_lin; T⁻¹ a_ang]: an earth-frame vector (a desired η̈, say) in the
+    /// body frame, as the controllers' τ = M₀ J⁻¹ a needs it.
+    #[inline]
+    pub fn j_inv(&self, a: &Eta) -> Nu {
+        let l = self.r.transpose() * Vec3::new(a[0], a[1], a[2]);
+        let w = self.t_inv * Vec3::new(a[3], a[4], a[5]);
+        Nu::new(l.x, l.y, l.z, w.x, w.y, w.z)
+    }
+
+    /// ĝ_b = Rᵀ e_z = (R₃₁, R₃₂, R₃₃): the direction of gravity in the body frame, the only
+    /// part of the attitude that the restoring forces g(η) depend on.
+    #[inline]
+    pub fn gravity_body(&self) -> Vec3 {
+        Vec3::new(self.r[(2, 0)], self.r[(2, 1)], self.r[(2, 2)])
+    }
+
+    /// ν split into its linear and angular parts, and η̇ = J(η)ν = [R v; T ω] (eq. 6's
+    /// kinematics): what every controller's step computes first from the measured state.
+    #[inline]
+    pub fn earth_rates(&self, nu: &Nu) -> EarthRates {
+        let v = Vec3::new(nu[0], nu[1], nu[2]);
+        let w = Vec3::new(nu[3], nu[4], nu[5]);
+        let lin = self.r * v;
+        let ang = self.t * w;
+        EarthRates {
+            v,
+            w,
+            ang,
+            eta_dot: Eta::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z),
+        }
+    }
+
+    /// Ṫ = ∂T/∂φ φ̇ + ∂T/∂θ θ̇, the time derivative of T(Θ) along the motion (the lower
+    /// block of J̇ in [`j_dot`]), from this attitude's sin/cos and the Euler rates φ̇, θ̇.
+    #[inline]
+    pub fn t_dot(&self, phi_dot: f64, theta_dot: f64) -> Mat3 {
+        let (sphi, cphi, sth, cth) = (self.sphi, self.cphi, self.sth, self.cth);
+        let tth = sth / cth;
+        let c2 = cth * cth;
+        let dt_dphi = matrix![
+            0.0, cphi * tth, -sphi * tth;
+            0.0, -sphi, -cphi;
+            0.0, cphi / cth, -sphi / cth
+        ];
+        let dt_dtheta = matrix![
+            0.0, sphi / c2, cphi / c2;
+            0.0, 0.0, 0.0;
+            0.0, sphi * sth / c2, cphi * sth / c2
+        ];
+        dt_dphi * phi_dot + dt_dtheta * theta_dot
+    }
+
+    /// J̇(η, ν)ν = [R (ω × v); Ṫ ω] with Ṫ = ∂T/∂φ φ̇ + ∂T/∂θ θ̇ (pure kinematics), reusing
+    /// this step's sin/cos; `ang` = T ω = (φ̇, θ̇, ψ̇).
+    #[inline]
+    pub fn j_dot_nu(&self, v: &Vec3, w: &Vec3, ang: &Vec3) -> Eta {
+        let lin = self.r * w.cross(v);
+        let (sphi, cphi, sth, cth) = (self.sphi, self.cphi, self.sth, self.cth);
+        let (q, r) = (w.y, w.z);
+        let tth = sth / cth;
+        let a = q * sphi + r * cphi;
+        let b = q * cphi - r * sphi;
+        let c2 = cth * cth;
+        let (phid, thetad) = (ang.x, ang.y);
+        Eta::new(
+            lin.x,
+            lin.y,
+            lin.z,
+            phid * b * tth + thetad * a / c2,
+            -phid * a,
+            phid * b / cth + thetad * a * sth / c2,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn quaternion_and_euler_rotations_agree() {
+        for &(phi, theta, psi) in &[(0.1, -0.2, 0.3), (2.5, 1.2, -3.0), (-1.0, -1.4, 0.7)] {
+            let q = quaternion_from_euler(phi, theta, psi);
+            assert_relative_eq!(q.norm(), 1.0, epsilon = 1e-14);
+            let r1 = rotation_zyx(phi, theta, psi);
+            let r2 = rotation_from_quaternion(&q);
+            assert_relative_eq!(r1, r2, epsilon = 1e-14);
+            let e = euler_from_rotation(&r1);
+            assert_relative_eq!(e, Vec3::new(phi, theta, psi), epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn fast_sin_cos_matches_libm() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut worst: f64 = 0.0;
+        for i in 0..1_100_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+            let x = if i < 1_000_000 { 100.0 * u } else { 1.0e5 * u };
+            let (s, c) = fast_sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+        }
+        assert!(worst <= 2.3e-16, "worst absolute error {worst:e}");
+        for x in [
+            0.0,
+            -0.0,
+            1e-300,
+            std::f64::consts::FRAC_PI_2,
+            3.0,
+            -1e5,
+            2e5,
+            1e300,
+        ] {
+            let (s, c) = fast_sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            assert!(
+                (s - s0).abs() <= 2.3e-16 && (c - c0).abs() <= 2.3e-16,
+                "{x}"
+            );
+        }
+        assert!(fast_sin_cos(f64::NAN).0.is_nan());
+        assert!(fast_sin_cos(f64::INFINITY).1.is_nan());
+        let a = Attitude::new(0.3, -1.2, 4.0);
+        let b = Attitude::new_fast(0.3, -1.2, 4.0);
+        assert!((a.r - b.r).amax() < 1e-15 && (a.t - b.t).amax() < 1e-14);
+    }
+
+    #[test]
+    fn t_dot_is_the_lower_block_of_j_dot() {
+        let eta = Eta::new(1.0, 2.0, 3.0, 0.3, -0.4, 0.8);
+        let nu = Nu::new(1.2, 0.1, -0.2, 0.3, -0.2, 0.4);
+        let att = Attitude::new(eta[3], eta[4], eta[5]);
+        let rates = att.t * Vec3::new(nu[3], nu[4], nu[5]);
+        let want = j_dot(&eta, &nu).fixed_view::<3, 3>(3, 3).into_owned();
+        assert_eq!(att.t_dot(rates.x, rates.y), want);
+    }
+
+    #[test]
+    fn t_inverse_is_inverse() {
+        let t = euler_rate_matrix(0.4, -0.9);
+        let ti = euler_rate_matrix_inv(0.4, -0.9);
+        assert_relative_eq!(t * ti, Mat3::identity(), epsilon = 1e-13);
+    }
+
+    #[test]
+    fn j_dot_matches_finite_difference() {
+        let eta = Eta::new(1.0, 2.0, 3.0, 0.3, -0.4, 0.8);
+        let nu = Nu::new(1.2, 0.1, -0.2, 0.3, -0.2, 0.4);
+        let h = 1e-6;
+        let j = j_matrix(&eta);
+        let eta2 = eta + j * nu * h;
+        let eta0 = eta - j * nu * h;
+        let fd = (j_matrix(&eta2) - j_matrix(&eta0)) / (2.0 * h);
+        assert_relative_eq!(j_dot(&eta, &nu), fd, epsilon = 1e-6);
+    }
+
+    #[test]
+    fn unwrap_picks_nearest_branch() {
+        use std::f64::consts::PI;
+        assert_relative_eq!(unwrap_near(-PI + 0.1, PI - 0.1), PI + 0.1, epsilon = 1e-12);
+        assert_relative_eq!(unwrap_near(0.2, 4.0 * PI), 4.0 * PI + 0.2, epsilon = 1e-12);
+    }
+    #[test]
+    fn j_dot_nu_matches_the_kinematics_crate() {
+        for &(phi, theta, psi) in &[(0.3, -0.4, 0.8), (1.0, 0.78, -2.0), (-2.5, 1.2, 3.0)] {
+            let eta = Eta::new(1.0, 2.0, 3.0, phi, theta, psi);
+            let nu = Nu::new(1.2, -0.3, 0.2, 0.4, -0.5, 0.3);
+            let att = Attitude::new(phi, theta, psi);
+            let (v, w) = (
+                Vec3::new(nu[0], nu[1], nu[2]),
+                Vec3::new(nu[3], nu[4], nu[5]),
+            );
+            let got = att.j_dot_nu(&v, &w, &(att.t * w));
+            let want = j_dot(&eta, &nu) * nu;
+            assert!((got - want).amax() < 1e-12, "{got:?} vs {want:?}");
+        }
+    }
+}
