@@ -19,12 +19,12 @@
 
 use crate::SimError;
 use crate::metrics::{DEFAULT_SETTLE_TIME, Metrics, MetricsAccumulator, MpMode};
+use auv_core::tracking_error;
 use auv_core::{
     ControlInput, ControlOutput, Controller, Disturbance, Disturbed, Measurement, Reference,
     ReferencePoint, Rk4, Tau, VehicleDynamics,
 };
 use auv_dynamics::forms::{Vec13, sin_pitch};
-use auv_dynamics::kinematics::tracking_error_fast;
 use auv_dynamics::{QuaternionForm, Remus, VehicleState};
 use serde::Serialize;
 
@@ -558,7 +558,7 @@ where
             state = VehicleState::from_quaternion_vector(&x, Some(&state));
         }
         let r = reference.at(t);
-        let e = tracking_error_fast(&r.eta, &state.eta);
+        let e = tracking_error(&r.eta, &state.eta);
         let pos_err = e.fixed_rows::<3>(0).norm();
         if pos_err > FAIL_POSITION_ERROR {
             stop = Some((

@@ -11,7 +11,7 @@
 use crate::SimError;
 use auv_core::{Eta, Reference, ReferencePoint, wrap_angle};
 use auv_dynamics::VehicleState;
-use auv_dynamics::kinematics::fast_sin_cos;
+use auvlab_fastmath::sin_cos;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4, PI, TAU};
 
 /// Default prefilter time constant τ (s) for the steps of every reference.
@@ -144,8 +144,8 @@ impl Reference for PaperCase1 {
     #[inline]
     fn at(&self, t: f64) -> ReferencePoint {
         let mut p = zero_point();
-        let (sx, cx) = fast_sin_cos(Self::X_OMEGA * t);
-        let (sy, cy) = fast_sin_cos(Self::Y_OMEGA * t);
+        let (sx, cx) = sin_cos(Self::X_OMEGA * t);
+        let (sy, cy) = sin_cos(Self::Y_OMEGA * t);
         let (a, w) = (Self::X_AMPLITUDE, Self::X_OMEGA);
         p.eta[0] = a * cx;
         p.eta_dot[0] = -a * w * sx;

@@ -3,8 +3,8 @@
 
 mod symmetric;
 
-use crate::kinematics::skew;
 use crate::{DynamicsError, RemusParams};
+use auv_core::kinematics::skew;
 use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 use auv_core::{Environment, Mat3, Mat6, Nu, Tau, Vec3};
 use symmetric::SymmetricKernel;
