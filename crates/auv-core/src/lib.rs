@@ -12,6 +12,10 @@
 //!   body-frame force and an ocean current), so disturbance models plug into a vehicle model
 //!   without the model knowing about them ([`Disturbed`]).
 //!
+//! * [`ParamVector`]: a controller's parameters as one named, bounded vector (the
+//!   optimisers' search space and the name→value form of parameter files; with the `toml`
+//!   feature, [`ParamToml`] reads and writes it as TOML).
+//!
 //! This crate has no I/O and depends on nothing in the workspace.
 
 pub mod control;
@@ -33,7 +37,11 @@ pub use error::CoreError;
 pub use input::{ActuatorCommand, ControlInput, InputLimits, saturate_demand, saturate_direction};
 pub use integrate::{DormandPrince45, DormandPrinceSettings, Rk4};
 pub use state::StateVector;
-pub use tunable::{Encoding, PARAMS_FILE_METADATA_KEYS, ParamBound};
+#[cfg(feature = "toml")]
+pub use tunable::ParamToml;
+pub use tunable::{
+    Encoding, ParamBound, ParamError, ParamKind, ParamValue, ParamVector, dof_major_name,
+};
 pub use types::*;
 
 /// A continuous-time dynamical system `ẋ = f(t, x, u)`.

@@ -15,7 +15,7 @@ use auv_dynamics::Remus;
 use disturbances::Preset;
 use experiments::closed_loop::DEFAULT_STEP;
 use experiments::closed_loop::Observer;
-use experiments::controllers;
+use experiments::controllers::{ControllerKind, ControllerParams};
 use experiments::reference::DEFAULT_PREFILTER_TAU;
 use experiments::study::output::{OutputFile, SetWriter};
 use experiments::{
@@ -383,12 +383,16 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
     let seed = args.seed.unwrap_or(0);
     let case = build_case(&args.trajectory, args.disturbances, seed, &args.case)?;
     let params = args.params.as_deref().map(read_table).transpose()?;
+    // The file's parameters, typed (its metadata stripped): what the controller runs with
+    // and what the summary records.
+    let kind = ControllerKind::parse(&args.controller).map_err(InputError::from_display)?;
+    let typed = ControllerParams::read(kind, params.as_ref()).map_err(InputError::from_display)?;
     let mut controller = case
-        .controller(&args.controller, params.as_ref())
+        .controller_with(&typed)
         .map_err(InputError::from_display)?;
     if let Some(s) = args.seed
         && args.disturbances.is_none()
-        && !controllers::STOCHASTIC_CONTROLLERS.contains(&args.controller.as_str())
+        && !kind.is_stochastic()
     {
         eprintln!(
             "warning: --seed {s} changes nothing: without --disturbances no disturbance acts \
@@ -483,12 +487,8 @@ pub fn run(args: TrackArgs) -> anyhow::Result<()> {
             tau_max: std::array::from_fn(|j| tau_max[j]),
             // Every parameter the controller ran with (defaults filled in).
             params: Some(
-                controllers::resolved_params(&args.controller, params.as_ref())
-                    .map_err(InputError::from_display)
-                    .and_then(|t| {
-                        serde_json::to_value(t)
-                            .context("controller parameters are not representable as JSON")
-                    })?,
+                serde_json::to_value(typed.to_table())
+                    .context("controller parameters are not representable as JSON")?,
             ),
             params_file: args.params.as_ref().map(|p| p.display().to_string()),
             vehicle: &args.case.vehicle,

@@ -24,10 +24,10 @@
 
 use crate::BaselineError;
 use crate::fuzzy::{Firing, MAX_RULES, RuleBase, gaussian_grid, switching_rule_base};
-use crate::params_table::impl_param_vector;
+use crate::params_table::{self, DofParams};
 use auv_core::{
     ControlInput, ControlOutput, Controller, Encoding, Eta, Mat6, Measurement, ParamBound,
-    Reference, Tau, Vec3, saturate_demand, tracking_error,
+    ParamToml, ParamVector, Reference, Tau, Vec3, saturate_demand, tracking_error,
 };
 use auv_dynamics::Remus;
 use auv_dynamics::kinematics::Attitude;
@@ -65,6 +65,11 @@ impl AnfsgaDof {
         ParamBound::log10(0.01, 2.0),
         ParamBound::log10(0.1, 1.5e4),
     ];
+}
+
+impl DofParams<4> for AnfsgaDof {
+    const STEMS: [&'static str; 4] = Self::STEMS;
+    const BOUNDS: [ParamBound; 4] = Self::BOUNDS;
 
     fn to_array(self) -> [f64; 4] {
         [self.lambda, self.k, self.phi, self.gamma]
@@ -88,7 +93,43 @@ pub struct AnfsgaParams {
     pub dof: [AnfsgaDof; 6],
 }
 
-impl_param_vector!(AnfsgaParams, AnfsgaDof, "ANFSGA");
+impl AnfsgaParams {
+    /// Parameters per DOF.
+    pub const PER_DOF: usize = 4;
+    /// Length of the tunable vector (6 DOF × [`Self::PER_DOF`]).
+    pub const N_PARAMS: usize = 6 * Self::PER_DOF;
+}
+
+impl ParamVector for AnfsgaParams {
+    type Error = BaselineError;
+    const CONTROLLER: &'static str = "ANFSGA";
+    const LEN: usize = Self::N_PARAMS;
+
+    /// `{stem}_{dof}` (`lambda_x, k_x, …, gamma_psi`), stems [`AnfsgaDof::STEMS`].
+    fn name(i: usize) -> std::borrow::Cow<'static, str> {
+        params_table::name::<AnfsgaDof, 4>(i)
+    }
+
+    /// [`AnfsgaDof::BOUNDS`] of the parameter's stem.
+    fn bound(i: usize) -> ParamBound {
+        params_table::bound::<AnfsgaDof, 4>(i)
+    }
+
+    /// [`AnfsgaParams::hand_set`].
+    fn hand_set() -> Self {
+        AnfsgaParams::hand_set()
+    }
+
+    fn to_vector(&self) -> Vec<f64> {
+        params_table::to_vector(&self.dof)
+    }
+
+    fn from_vector_unchecked(v: &[f64]) -> Self {
+        Self {
+            dof: params_table::from_vector(v),
+        }
+    }
+}
 
 /// The embedded default parameters: the ANFS controller tuned by the GA (ANFSGA), the file
 /// `data/anfsga-ga.toml` exactly as `auvlab tune` wrote it, with the command that produced it
@@ -102,9 +143,7 @@ impl Default for AnfsgaParams {
         static TUNED: std::sync::LazyLock<AnfsgaParams> = std::sync::LazyLock::new(|| {
             // The embedded file is checked by this crate's tests; it cannot fail at run time.
             let hand = AnfsgaParams::hand_set();
-            crate::params_table::parse(TUNED_TOML)
-                .and_then(|t| AnfsgaParams::from_table_over(&t, &hand))
-                .unwrap_or(hand)
+            AnfsgaParams::from_tuned_file(TUNED_TOML, &hand).unwrap_or(hand)
         });
         *TUNED
     }
@@ -489,7 +528,7 @@ mod tests {
         for n in AnfsgaParams::names() {
             assert!(t.contains_key(&n), "the embedded file lacks {n}");
         }
-        let p = AnfsgaParams::from_table_over(&t, &AnfsgaParams::hand_set()).unwrap();
+        let p = AnfsgaParams::from_tuned_file(TUNED_TOML, &AnfsgaParams::hand_set()).unwrap();
         assert_eq!(AnfsgaParams::default(), p);
         assert_ne!(p, AnfsgaParams::hand_set());
         assert_eq!(t["controller"].as_str(), Some("anfsga"));
@@ -543,10 +582,11 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("k_x") && e.contains("number"), "{e}");
-        let p = AnfsgaParams::from_toml_str(
-            "k_x = 7\ngamma_psi = 50.0\ncost = 3.0\ncontroller = \"anfsga\"\n[tuning]\na = 1\n",
-        )
-        .unwrap();
+        let e = AnfsgaParams::from_toml_str("cost = 3.0")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`cost`") && e.contains("lambda_x"), "{e}");
+        let p = AnfsgaParams::from_toml_str("k_x = 7\ngamma_psi = 50.0\n").unwrap();
         assert_eq!(p.dof[0].k, 7.0);
         assert_eq!(p.dof[5].gamma, 50.0);
         assert_eq!(p.dof[1], AnfsgaParams::default().dof[1]);

@@ -31,10 +31,10 @@
 use crate::BaselineError;
 use crate::anfsga::{non_negative, positive, validate_common};
 use crate::fuzzy::{MAX_RULES, RuleBase, gaussian_grid};
-use crate::params_table::impl_param_vector;
+use crate::params_table::{self, DofParams};
 use auv_core::{
     ControlInput, ControlOutput, Controller, Encoding, Eta, Mat6, Measurement, ParamBound,
-    Reference, Tau, Vec3, saturate_demand, tracking_error,
+    ParamVector, Reference, Tau, Vec3, saturate_demand, tracking_error,
 };
 use auv_dynamics::Remus;
 use auv_dynamics::kinematics::Attitude;
@@ -71,6 +71,11 @@ impl AnfsmcDof {
         ParamBound::log10(0.01, 20.0),
         ParamBound::log10(0.1, 1e5),
     ];
+}
+
+impl DofParams<5> for AnfsmcDof {
+    const STEMS: [&'static str; 5] = Self::STEMS;
+    const BOUNDS: [ParamBound; 5] = Self::BOUNDS;
 
     fn to_array(self) -> [f64; 5] {
         [self.lambda, self.k0, self.phi_s, self.phi_sdot, self.gamma]
@@ -95,7 +100,43 @@ pub struct AnfsmcParams {
     pub dof: [AnfsmcDof; 6],
 }
 
-impl_param_vector!(AnfsmcParams, AnfsmcDof, "ANFSMC");
+impl AnfsmcParams {
+    /// Parameters per DOF.
+    pub const PER_DOF: usize = 5;
+    /// Length of the tunable vector (6 DOF × [`Self::PER_DOF`]).
+    pub const N_PARAMS: usize = 6 * Self::PER_DOF;
+}
+
+impl ParamVector for AnfsmcParams {
+    type Error = BaselineError;
+    const CONTROLLER: &'static str = "ANFSMC";
+    const LEN: usize = Self::N_PARAMS;
+
+    /// `{stem}_{dof}` (`lambda_x, k0_x, …, gamma_psi`), stems [`AnfsmcDof::STEMS`].
+    fn name(i: usize) -> std::borrow::Cow<'static, str> {
+        params_table::name::<AnfsmcDof, 5>(i)
+    }
+
+    /// [`AnfsmcDof::BOUNDS`] of the parameter's stem.
+    fn bound(i: usize) -> ParamBound {
+        params_table::bound::<AnfsmcDof, 5>(i)
+    }
+
+    /// [`AnfsmcParams::hand_set`].
+    fn hand_set() -> Self {
+        AnfsmcParams::hand_set()
+    }
+
+    fn to_vector(&self) -> Vec<f64> {
+        params_table::to_vector(&self.dof)
+    }
+
+    fn from_vector_unchecked(v: &[f64]) -> Self {
+        Self {
+            dof: params_table::from_vector(v),
+        }
+    }
+}
 
 impl Default for AnfsmcParams {
     /// The hand-set defaults ([`AnfsmcParams::hand_set`]).
@@ -385,6 +426,7 @@ impl Controller for AnfsmcController {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use auv_core::ParamToml;
 
     #[test]
     fn names_bounds_and_defaults() {

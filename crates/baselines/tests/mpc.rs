@@ -171,7 +171,7 @@ fn bad_settings_name_the_parameter_and_its_range() {
         .to_string();
     assert!(e.contains("step"), "{e}");
     // The parameter file route reports the same errors.
-    let e = QpsoMpcParams::from_toml_str("w_v = -0.1").unwrap_err();
+    let e = <QpsoMpcParams as auv_core::ParamToml>::from_toml_str("w_v = -0.1").unwrap_err();
     assert!(
         matches!(&e, BaselineError::Setting { field, .. } if field == "w_v"),
         "{e}"

@@ -1,15 +1,18 @@
 //! A closed-loop *case*: the vehicle, the reference, the disturbance realisation and the loop
 //! settings, prepared once and run many times.
 //!
-//! `auvlab track` and `auvlab tune` both evaluate a controller through [`Case::evaluate`], so
-//! the cost that `tune` writes into a parameter file is, bit for bit, the cost that `track
-//! --params` reports for the same trajectory, disturbances and seed.
+//! `auvlab track` and `auvlab tune` both evaluate a controller through
+//! [`Case::evaluate_params`] (typed parameters: `track` reads them from its parameter file,
+//! `tune` decodes them from the optimiser's vector), so the cost that `tune` writes into a
+//! parameter file is, bit for bit, the cost that `track --params` reports for the same
+//! trajectory, disturbances and seed.
 
 use crate::closed_loop::{
     BoundedRun, ClosedLoopSettings, CostBound, Observer, RunResult, run_closed_loop,
     run_closed_loop_bounded,
 };
-use crate::{ExperimentError, Protocol, Trajectory, controllers};
+use crate::controllers::{ControllerKind, ControllerParams};
+use crate::{ExperimentError, Protocol, Trajectory};
 use auv_core::{Controller, NoDisturbance, Tau};
 use auv_dynamics::Remus;
 use disturbances::{DisturbanceConfig, DisturbanceSet, Preset};
@@ -163,16 +166,26 @@ impl Case {
         self.preset.unwrap_or(Preset::None).name()
     }
 
-    /// Builds controller `name` with parameter table `params` (None: its defaults) for this
-    /// case (nominal model, control period as its sample time, force limits, seed).
+    /// Builds controller `name` with parameter table `params` (None: its defaults; metadata
+    /// keys of a parameter file stripped, [`ControllerParams::read`]) for this case.
     pub fn controller(
         &self,
         name: &str,
         params: Option<&toml::Table>,
     ) -> Result<Box<dyn Controller>, ExperimentError> {
-        controllers::build_seeded(
-            name,
+        self.controller_with(&ControllerParams::read(
+            ControllerKind::parse(name)?,
             params,
+        )?)
+    }
+
+    /// Builds the controller of typed `params` for this case (nominal model, control period
+    /// as its sample time, force limits, seed).
+    pub fn controller_with(
+        &self,
+        params: &ControllerParams,
+    ) -> Result<Box<dyn Controller>, ExperimentError> {
+        params.build(
             &self.nominal,
             self.settings.control_period(),
             self.tau_max,
@@ -239,7 +252,16 @@ impl Case {
         name: &str,
         params: Option<&toml::Table>,
     ) -> Result<RunResult, ExperimentError> {
-        let mut c = self.controller(name, params)?;
+        self.evaluate_params(&ControllerParams::read(
+            ControllerKind::parse(name)?,
+            params,
+        )?)
+    }
+
+    /// Builds the controller of typed `params` and runs it through the case (no observer):
+    /// the one evaluation path of `auvlab track` and `auvlab tune`.
+    pub fn evaluate_params(&self, params: &ControllerParams) -> Result<RunResult, ExperimentError> {
+        let mut c = self.controller_with(params)?;
         self.run(c.as_mut(), &mut ())
     }
 }

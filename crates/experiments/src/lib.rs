@@ -9,7 +9,8 @@
 //! * [`closed_loop`]: plant + disturbance + controller + reference at a fixed step, RK4 on
 //!   the quaternion form, zero-order hold, failure envelope and penalty (spec §1.7);
 //! * [`ComputedTorque`]: the exact-model yardstick controller;
-//! * [`controllers`]: controllers by name, and their tunable vectors ([`TunableSpace`]);
+//! * [`controllers`]: the typed registry of controllers ([`ControllerKind`], their typed
+//!   parameters [`ControllerParams`]) and their tunable vectors ([`TunableSpace`]);
 //! * [`protocol`]: the options between the well-posed defaults and the paper's literal case 1
 //!   ([`Protocol`]: step prefilter, start, overshoot definition, control period);
 //! * [`case`]: a prepared closed-loop case (vehicle, reference, disturbance realisation,
@@ -43,7 +44,7 @@ pub use closed_loop::{
     BoundedRun, ClosedLoopSettings, CostBound, DisturbanceSampling, Observer, RunResult,
     TraceRecorder, TraceRow, run_closed_loop, run_closed_loop_bounded,
 };
-pub use controllers::TunableSpace;
+pub use controllers::{ControllerKind, ControllerParams, TunableSpace};
 pub use ctc::{ComputedTorque, saturate_direction};
 pub use error::ExperimentError;
 pub use metrics::{Metrics, MetricsAccumulator};

@@ -1,7 +1,9 @@
 //! Closed-loop tuning: where the optimisers meet the controllers.
 //!
 //! A controller's tunable vector ([`TunableSpace`]: names, bounds, encodings) becomes a
-//! box-bounded [`Problem`] whose cost is the closed-loop cost of eq. (58) of one [`Case`]
+//! box-bounded [`Problem`]; a candidate is decoded straight into the controller's typed
+//! parameters ([`TunableSpace::decode`]) and evaluated by [`Case::evaluate_params`], the path
+//! `auvlab track --params` takes too. Its cost is the closed-loop cost of eq. (58) of one [`Case`]
 //! (trajectory, disturbance preset, seed) — or the mean over several cases that differ only
 //! in their seed, which keeps an optimiser from fitting one disturbance realisation
 //! (`docs/experiments.md` shows what single-seed tuning did to ANFSGA). A diverged run costs
@@ -17,7 +19,7 @@
 use crate::ExperimentError;
 use crate::case::Case;
 use crate::closed_loop::{BoundedRun, CostBound, FAIL_COST_SCALE, RunResult, check_run};
-use crate::controllers::TunableSpace;
+use crate::controllers::{ControllerParams, TunableSpace};
 use metaheuristics::study::{Algorithm, AlgorithmConfig};
 use metaheuristics::{
     BestSoFar, Bounds, Budget, Checkpoint, Control, Evaluated, Evaluation, Executor,
@@ -110,11 +112,11 @@ impl<'a> TuningProblem<'a> {
 
     /// The closed-loop runs of an encoded candidate, one per case.
     pub fn runs(&self, x: &[f64]) -> Result<Vec<RunResult>, ExperimentError> {
-        let table = self.space.decode(x)?;
+        let params = self.space.decode(x)?;
         self.cases
             .iter()
             .map(|c| {
-                let r = c.evaluate(&self.space.controller, Some(&table))?;
+                let r = c.evaluate_params(&params)?;
                 self.count(r.steps, false);
                 Ok(r)
             })
@@ -129,12 +131,12 @@ impl<'a> TuningProblem<'a> {
     /// their mean is computed by [`mean_cost`] as in [`Problem::cost`]; a run stopped at its
     /// bound proves that the mean is at least the [`CostBound`] lower bound reported.
     fn cost_with_bound(&self, x: &[f64], bound: f64) -> Evaluated {
-        let Ok(table) = self.space.decode(x) else {
+        let Ok(params) = self.space.decode(x) else {
             return Evaluated::Exact(REJECTED_COST);
         };
         let mut controllers = Vec::with_capacity(self.cases.len());
         for c in self.cases {
-            match c.controller(&self.space.controller, Some(&table)) {
+            match c.controller_with(&params) {
                 Ok(ctrl) if check_run(ctrl.as_ref(), &c.settings).is_ok() => controllers.push(ctrl),
                 _ => return Evaluated::Exact(REJECTED_COST),
             }
@@ -216,10 +218,13 @@ pub struct TuneSettings {
 /// The outcome of a tuning run.
 #[derive(Debug, Clone)]
 pub struct TuneReport {
-    /// The best parameters (every name of the space, decoded values).
+    /// The best parameters as the parameter file's table (every name of the space, decoded
+    /// values): `best.to_table()`.
     pub params: toml::Table,
-    /// The closed-loop runs of the best parameters, one per case, re-evaluated from `params`
-    /// through the same path as `auvlab track --params`.
+    /// The best parameters, typed (the optimiser's best position decoded).
+    pub best: ControllerParams,
+    /// The closed-loop runs of the best parameters, one per case, re-evaluated from `best`
+    /// through the same path as `auvlab track --params` ([`Case::evaluate_params`]).
     pub runs: Vec<RunResult>,
     /// The reported cost: the mean of the runs' costs (with one case, `auvlab track
     /// --params` on that case reports exactly this).
@@ -317,14 +322,15 @@ pub fn tune_with(
         AlgorithmConfig::Random(a) => run.go(a),
     }?;
     let simulated = problem.simulation_counts();
-    let params = problem.space.decode(&optimiser.best_position)?;
+    let best = problem.space.decode(&optimiser.best_position)?;
     let runs = cases
         .iter()
-        .map(|c| c.evaluate(&settings.controller, Some(&params)))
+        .map(|c| c.evaluate_params(&best))
         .collect::<Result<Vec<_>, _>>()?;
     let hand_set_cost = problem.cost(&start);
     Ok(TuneReport {
-        params,
+        params: best.to_table(),
+        best,
         cost: mean_cost(&runs),
         runs,
         optimiser,

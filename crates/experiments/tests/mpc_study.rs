@@ -68,7 +68,7 @@ fn budget_study() {
             .filter(|l| !l.contains("linear"))
             .collect::<Vec<_>>()
             .join("\n");
-        let p = QpsoMpcParams::from_toml_str(&text).expect("config");
+        let p = <QpsoMpcParams as auv_core::ParamToml>::from_toml_str(&text).expect("config");
         let (j0, pos, att, t0, d0) = run(&p, linear, None);
         let mut js = Vec::new();
         let mut tt = 0.0;
@@ -108,7 +108,7 @@ fn one_run() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(0);
-    let p = QpsoMpcParams::from_toml_str(&cfg).expect("config");
+    let p = <QpsoMpcParams as auv_core::ParamToml>::from_toml_str(&cfg).expect("config");
     let nominal = Remus::prestero();
     let traj = Trajectory::by_name("paper").expect("trajectory");
     let s = ClosedLoopSettings::for_trajectory(&traj);

@@ -2,6 +2,7 @@
 
 use crate::gains::{GainFormula, N2_COEFFICIENT_PROOF, StGains, n1, n2, st_gains};
 use crate::{AnsError, AnsParams};
+use auv_core::ParamVector as _;
 use auv_core::{
     ControlInput, ControlOutput, Controller, Eta, Mat6, Measurement, Reference, Tau, Vec3,
     saturate_demand,

@@ -1,5 +1,6 @@
 //! The tunable vector of the ANS controller: every parameter an optimiser may change, named,
-//! bounded, with defaults, and loadable from TOML under the same names.
+//! bounded, with defaults; its vector, table and TOML forms are those of
+//! [`auv_core::ParamVector`] (and [`auv_core::ParamToml`]).
 //!
 //! Per DOF j ∈ {x, y, z, phi, theta, psi} there are six parameters (controllers spec §1.8):
 //! the sliding-surface slope c_j (eq. 9), the four constants A_j, H_j, K_j, B_j that build the
@@ -7,7 +8,8 @@
 //! unspecified). The vector is DOF-major: [c_x, a_x, h_x, k_x, b_x, gamma_x, c_y, …].
 
 use crate::AnsError;
-use auv_core::DOF_NAMES;
+use auv_core::{ParamError, ParamToml, ParamVector};
+use std::borrow::Cow;
 
 /// Parameters per DOF.
 pub const PER_DOF: usize = 6;
@@ -71,7 +73,7 @@ pub struct DofParams {
 }
 
 impl DofParams {
-    fn as_array(&self) -> [f64; PER_DOF] {
+    fn as_array(self) -> [f64; PER_DOF] {
         [self.c, self.a, self.h, self.k, self.b, self.gamma]
     }
     fn from_array(v: [f64; PER_DOF]) -> Self {
@@ -105,12 +107,68 @@ impl Default for AnsParams {
         static TUNED: std::sync::LazyLock<AnsParams> = std::sync::LazyLock::new(|| {
             // The embedded file is checked by this crate's tests; it cannot fail at run time.
             let hand = AnsParams::hand_set();
-            toml::from_str::<toml::Table>(TUNED_TOML)
-                .map_err(|e| AnsError::ParamsFile(e.to_string()))
-                .and_then(|t| AnsParams::from_table_over(&t, &hand))
-                .unwrap_or(hand)
+            AnsParams::from_tuned_file(TUNED_TOML, &hand).unwrap_or(hand)
         });
         *TUNED
+    }
+}
+
+impl From<ParamError> for AnsError {
+    /// Bound and length errors keep their variants; a table's errors are
+    /// [`AnsError::ParamsFile`].
+    fn from(e: ParamError) -> Self {
+        match e {
+            ParamError::OutOfBounds {
+                name,
+                value,
+                lower,
+                upper,
+            } => Self::OutOfBounds {
+                name,
+                value,
+                lower,
+                upper,
+            },
+            ParamError::Length { expected, got } => Self::Length {
+                field: "params",
+                expected,
+                got,
+            },
+            other => Self::ParamsFile(other.to_string()),
+        }
+    }
+}
+
+impl ParamVector for AnsParams {
+    type Error = AnsError;
+    const CONTROLLER: &'static str = "ANS";
+    const LEN: usize = N_PARAMS;
+
+    /// `{stem}_{dof}` (`c_x`, `a_x`, …, `gamma_psi`), stems [`PARAM_STEMS`].
+    fn name(i: usize) -> Cow<'static, str> {
+        auv_core::dof_major_name(&PARAM_STEMS, i).into()
+    }
+
+    /// [`BOUNDS`] of the parameter's stem.
+    fn bound(i: usize) -> ParamBound {
+        BOUNDS[i % PER_DOF]
+    }
+
+    /// The hand-set values ([`AnsParams::hand_set`]).
+    fn hand_set() -> Self {
+        AnsParams::hand_set()
+    }
+
+    fn to_vector(&self) -> Vec<f64> {
+        self.dof.iter().flat_map(|d| d.as_array()).collect()
+    }
+
+    fn from_vector_unchecked(v: &[f64]) -> Self {
+        Self {
+            dof: std::array::from_fn(|j| {
+                DofParams::from_array(std::array::from_fn(|k| v[j * PER_DOF + k]))
+            }),
+        }
     }
 }
 
@@ -138,152 +196,6 @@ impl AnsParams {
         Self {
             dof: [trans, trans, trans, rot, rot, rot],
         }
-    }
-}
-
-impl AnsParams {
-    /// The parameter names in vector order (`c_x`, `a_x`, …, `gamma_psi`).
-    pub fn names() -> Vec<String> {
-        DOF_NAMES
-            .iter()
-            .flat_map(|d| PARAM_STEMS.iter().map(move |s| format!("{s}_{d}")))
-            .collect()
-    }
-
-    /// Bounds (values, not encoded), in vector order.
-    pub fn bounds() -> [ParamBound; N_PARAMS] {
-        std::array::from_fn(|i| BOUNDS[i % PER_DOF])
-    }
-
-    /// The values in vector order.
-    pub fn to_vector(&self) -> [f64; N_PARAMS] {
-        std::array::from_fn(|i| self.dof[i / PER_DOF].as_array()[i % PER_DOF])
-    }
-
-    /// From values in vector order, checked against the bounds.
-    pub fn from_vector(v: &[f64]) -> Result<Self, AnsError> {
-        if v.len() != N_PARAMS {
-            return Err(AnsError::Length {
-                field: "params",
-                expected: N_PARAMS,
-                got: v.len(),
-            });
-        }
-        let names = Self::names();
-        let bounds = Self::bounds();
-        for i in 0..N_PARAMS {
-            let (x, b) = (v[i], bounds[i]);
-            if !(x.is_finite() && x >= b.lower && x <= b.upper) {
-                return Err(AnsError::OutOfBounds {
-                    name: names[i].clone(),
-                    value: x,
-                    lower: b.lower,
-                    upper: b.upper,
-                });
-            }
-        }
-        Ok(Self {
-            dof: std::array::from_fn(|j| {
-                DofParams::from_array(std::array::from_fn(|k| v[j * PER_DOF + k]))
-            }),
-        })
-    }
-
-    /// Bounds of the encoded vector the optimiser searches (log₁₀ where [`Encoding::Log10`]).
-    pub fn encoded_bounds() -> [(f64, f64); N_PARAMS] {
-        Self::bounds().map(|b| match b.encoding {
-            Encoding::Linear => (b.lower, b.upper),
-            Encoding::Log10 => (b.lower.log10(), b.upper.log10()),
-        })
-    }
-
-    /// The encoded vector.
-    pub fn encode(&self) -> [f64; N_PARAMS] {
-        let v = self.to_vector();
-        let b = Self::bounds();
-        std::array::from_fn(|i| match b[i].encoding {
-            Encoding::Linear => v[i],
-            Encoding::Log10 => v[i].log10(),
-        })
-    }
-
-    /// Decodes an optimiser's vector (clamping round-off at the bounds), then checks it.
-    pub fn decode(x: &[f64]) -> Result<Self, AnsError> {
-        if x.len() != N_PARAMS {
-            return Err(AnsError::Length {
-                field: "params",
-                expected: N_PARAMS,
-                got: x.len(),
-            });
-        }
-        let b = Self::bounds();
-        let v: Vec<f64> = (0..N_PARAMS)
-            .map(|i| {
-                let raw = match b[i].encoding {
-                    Encoding::Linear => x[i],
-                    Encoding::Log10 => 10f64.powf(x[i]),
-                };
-                if raw.is_finite() {
-                    raw.clamp(b[i].lower, b[i].upper)
-                } else {
-                    raw
-                }
-            })
-            .collect();
-        Self::from_vector(&v)
-    }
-
-    /// Reads parameters from TOML text: top-level keys with the names of [`AnsParams::names`];
-    /// a key that is absent keeps its default. The metadata keys written by `auvlab tune`
-    /// (`cost`, `controller`, `command`, and the tables `settings`, `tuning`, `history`) are
-    /// ignored; any other key is an error naming it.
-    pub fn from_toml_str(text: &str) -> Result<Self, AnsError> {
-        let table: toml::Table =
-            toml::from_str(text).map_err(|e| AnsError::ParamsFile(e.to_string()))?;
-        Self::from_table(&table)
-    }
-
-    /// As [`AnsParams::from_toml_str`], from a parsed table.
-    pub fn from_table(table: &toml::Table) -> Result<Self, AnsError> {
-        Self::from_table_over(table, &Self::default())
-    }
-
-    /// As [`AnsParams::from_table`], with absent keys taken from `base`.
-    pub fn from_table_over(table: &toml::Table, base: &Self) -> Result<Self, AnsError> {
-        let meta = auv_core::PARAMS_FILE_METADATA_KEYS;
-        let names = Self::names();
-        let mut v = base.to_vector();
-        for (key, value) in table {
-            if meta.contains(&key.as_str()) {
-                continue;
-            }
-            let Some(i) = names.iter().position(|n| n == key) else {
-                return Err(AnsError::ParamsFile(format!(
-                    "unknown parameter `{key}`; the ANS parameters are {}",
-                    names.join(", ")
-                )));
-            };
-            v[i] = match value {
-                toml::Value::Float(f) => *f,
-                toml::Value::Integer(n) => *n as f64,
-                other => {
-                    return Err(AnsError::ParamsFile(format!(
-                        "parameter `{key}` must be a number, got {}",
-                        other.type_str()
-                    )));
-                }
-            };
-        }
-        Self::from_vector(&v)
-    }
-
-    /// The parameters as a TOML table (every name, vector order).
-    pub fn to_table(&self) -> toml::Table {
-        Self::names()
-            .into_iter()
-            .zip(self.to_vector())
-            .map(|(n, v)| (n, toml::Value::Float(v)))
-            .collect()
     }
 }
 
@@ -323,7 +235,7 @@ mod tests {
         for n in AnsParams::names() {
             assert!(t.contains_key(&n), "the embedded file lacks {n}");
         }
-        let p = AnsParams::from_table_over(&t, &AnsParams::hand_set()).unwrap();
+        let p = AnsParams::from_tuned_file(TUNED_TOML, &AnsParams::hand_set()).unwrap();
         assert_eq!(AnsParams::default(), p);
         assert_ne!(p, AnsParams::hand_set());
         assert_eq!(t["controller"].as_str(), Some("ans"));
@@ -338,10 +250,7 @@ mod tests {
 
     #[test]
     fn toml_files_use_the_names_and_are_checked() {
-        let p = AnsParams::from_toml_str(
-            "c_x = 2.5\ngamma_psi = 100\ncost = 12.0\n[settings]\nx = 1\n",
-        )
-        .unwrap();
+        let p = AnsParams::from_toml_str("c_x = 2.5\ngamma_psi = 100\n").unwrap();
         assert_eq!(p.dof[0].c, 2.5);
         assert_eq!(p.dof[5].gamma, 100.0);
         assert_eq!(p.dof[1], AnsParams::default().dof[1]);
@@ -355,15 +264,22 @@ mod tests {
         let e = AnsParams::from_toml_str("cx = 1.0")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("cx"), "{e}");
+        assert!(e.contains("cx") && e.contains("gamma_psi"), "{e}");
+        // A tune file's metadata is the caller's to strip (experiments does).
+        let e = AnsParams::from_toml_str("cost = 12.0")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`cost`"), "{e}");
         let e = AnsParams::from_toml_str("a_y = \"big\"")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("a_y"), "{e}");
+        assert!(e.contains("a_y") && e.contains("string"), "{e}");
         let e = AnsParams::from_vector(&[f64::NAN; N_PARAMS])
             .unwrap_err()
             .to_string();
         assert!(e.contains("c_x"), "{e}");
+        let e = AnsParams::from_vector(&[1.0; 3]).unwrap_err().to_string();
+        assert_eq!(e, "params has length 3, expected 36");
         let text = toml::to_string(&p.to_table()).unwrap();
         assert_eq!(AnsParams::from_toml_str(&text).unwrap(), p);
     }

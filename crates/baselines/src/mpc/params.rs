@@ -1,7 +1,10 @@
-//! The settings of the two MPC controllers: one struct, TOML in and out, validated.
+//! The settings of the two MPC controllers: one struct, validated, with the vector, table
+//! and TOML forms of [`auv_core::ParamVector`] (counts and flags as [`ParamKind`]s).
 
 use crate::BaselineError;
+use auv_core::{ParamBound, ParamKind, ParamVector};
 use metaheuristics::{Qpso, Solver};
+use std::borrow::Cow;
 
 /// Every setting of [`crate::mpc::QpsoMpc`] (and of [`crate::mpc::LinearMpc`], which solves
 /// the same horizon problem by SQP/QP and ignores the QPSO-only keys).
@@ -108,46 +111,42 @@ impl Default for QpsoMpcParams {
     }
 }
 
-/// The kind of a setting in a parameter file.
-#[derive(Clone, Copy)]
-enum Kind {
-    Int,
-    Float,
-    Bool,
-}
-
-/// Setting names in file order, with their kinds.
-const KEYS: [(&str, Kind); 25] = [
-    ("horizon", Kind::Int),
-    ("control_horizon", Kind::Int),
-    ("sample_time", Kind::Float),
-    ("substeps", Kind::Int),
-    ("particles", Kind::Int),
-    ("iterations", Kind::Int),
-    ("w_v", Kind::Float),
-    ("w_u", Kind::Float),
-    ("w_delta", Kind::Float),
-    ("w_terminal", Kind::Float),
-    ("e_scale_pos", Kind::Float),
-    ("e_scale_att", Kind::Float),
-    ("v_scale_lin", Kind::Float),
-    ("v_scale_ang", Kind::Float),
-    ("delta_scale", Kind::Float),
-    ("offset_free", Kind::Bool),
-    ("alpha_d", Kind::Float),
-    ("warm_start", Kind::Bool),
-    ("ct_seed", Kind::Bool),
-    ("seed_omega", Kind::Float),
-    ("perturb_fraction", Kind::Float),
-    ("perturb_sigma", Kind::Float),
-    ("beta_start", Kind::Float),
-    ("beta_end", Kind::Float),
-    ("sqp_iterations", Kind::Int),
+/// Setting names in file (vector) order, with their kinds.
+const KEYS: [(&str, ParamKind); 25] = [
+    ("horizon", ParamKind::Count),
+    ("control_horizon", ParamKind::Count),
+    ("sample_time", ParamKind::Real),
+    ("substeps", ParamKind::Count),
+    ("particles", ParamKind::Count),
+    ("iterations", ParamKind::Count),
+    ("w_v", ParamKind::Real),
+    ("w_u", ParamKind::Real),
+    ("w_delta", ParamKind::Real),
+    ("w_terminal", ParamKind::Real),
+    ("e_scale_pos", ParamKind::Real),
+    ("e_scale_att", ParamKind::Real),
+    ("v_scale_lin", ParamKind::Real),
+    ("v_scale_ang", ParamKind::Real),
+    ("delta_scale", ParamKind::Real),
+    ("offset_free", ParamKind::Flag),
+    ("alpha_d", ParamKind::Real),
+    ("warm_start", ParamKind::Flag),
+    ("ct_seed", ParamKind::Flag),
+    ("seed_omega", ParamKind::Real),
+    ("perturb_fraction", ParamKind::Real),
+    ("perturb_sigma", ParamKind::Real),
+    ("beta_start", ParamKind::Real),
+    ("beta_end", ParamKind::Real),
+    ("sqp_iterations", ParamKind::Count),
 ];
 
 /// Largest horizon, control horizon, substep count, swarm size or iteration count accepted
 /// (a guard against typos that would make a control step take minutes).
 pub const MAX_COUNT: usize = 10_000;
+
+/// QPSO's upper limit on the contraction–expansion coefficient, e^γ ≈ 1.781 (γ Euler's
+/// constant), as [`QpsoMpcParams::bound`] states it (validate computes it exactly).
+const BETA_LIMIT: f64 = 1.781_072_417_990_198;
 
 impl QpsoMpcParams {
     /// The smallest swarm accepted: two particles (QPSO's mean-best attractor needs more
@@ -155,149 +154,6 @@ impl QpsoMpcParams {
     /// crate's minimum for QPSO.
     pub fn min_particles() -> usize {
         Qpso::default().min_population().max(2)
-    }
-
-    /// Every setting name, in file order.
-    pub fn names() -> Vec<&'static str> {
-        KEYS.iter().map(|(n, _)| *n).collect()
-    }
-
-    fn get(&self, name: &str) -> toml::Value {
-        use toml::Value::{Boolean, Float, Integer};
-        let int = |v: usize| Integer(v as i64);
-        match name {
-            "horizon" => int(self.horizon),
-            "control_horizon" => int(self.control_horizon),
-            "sample_time" => Float(self.sample_time),
-            "substeps" => int(self.substeps),
-            "particles" => int(self.particles),
-            "iterations" => int(self.iterations),
-            "w_v" => Float(self.w_v),
-            "w_u" => Float(self.w_u),
-            "w_delta" => Float(self.w_delta),
-            "w_terminal" => Float(self.w_terminal),
-            "e_scale_pos" => Float(self.e_scale_pos),
-            "e_scale_att" => Float(self.e_scale_att),
-            "v_scale_lin" => Float(self.v_scale_lin),
-            "v_scale_ang" => Float(self.v_scale_ang),
-            "delta_scale" => Float(self.delta_scale),
-            "offset_free" => Boolean(self.offset_free),
-            "alpha_d" => Float(self.alpha_d),
-            "warm_start" => Boolean(self.warm_start),
-            "ct_seed" => Boolean(self.ct_seed),
-            "seed_omega" => Float(self.seed_omega),
-            "perturb_fraction" => Float(self.perturb_fraction),
-            "perturb_sigma" => Float(self.perturb_sigma),
-            "beta_start" => Float(self.beta_start),
-            "beta_end" => Float(self.beta_end),
-            "sqp_iterations" => int(self.sqp_iterations),
-            _ => unreachable!("every key of KEYS is handled"),
-        }
-    }
-
-    fn set_float(&mut self, name: &str, v: f64) {
-        let slot = match name {
-            "sample_time" => &mut self.sample_time,
-            "w_v" => &mut self.w_v,
-            "w_u" => &mut self.w_u,
-            "w_delta" => &mut self.w_delta,
-            "w_terminal" => &mut self.w_terminal,
-            "e_scale_pos" => &mut self.e_scale_pos,
-            "e_scale_att" => &mut self.e_scale_att,
-            "v_scale_lin" => &mut self.v_scale_lin,
-            "v_scale_ang" => &mut self.v_scale_ang,
-            "delta_scale" => &mut self.delta_scale,
-            "alpha_d" => &mut self.alpha_d,
-            "seed_omega" => &mut self.seed_omega,
-            "perturb_fraction" => &mut self.perturb_fraction,
-            "perturb_sigma" => &mut self.perturb_sigma,
-            "beta_start" => &mut self.beta_start,
-            "beta_end" => &mut self.beta_end,
-            _ => unreachable!("float keys only"),
-        };
-        *slot = v;
-    }
-
-    fn set_int(&mut self, name: &str, v: usize) {
-        let slot = match name {
-            "horizon" => &mut self.horizon,
-            "control_horizon" => &mut self.control_horizon,
-            "substeps" => &mut self.substeps,
-            "particles" => &mut self.particles,
-            "iterations" => &mut self.iterations,
-            "sqp_iterations" => &mut self.sqp_iterations,
-            _ => unreachable!("integer keys only"),
-        };
-        *slot = v;
-    }
-
-    fn set_bool(&mut self, name: &str, v: bool) {
-        let slot = match name {
-            "offset_free" => &mut self.offset_free,
-            "warm_start" => &mut self.warm_start,
-            "ct_seed" => &mut self.ct_seed,
-            _ => unreachable!("boolean keys only"),
-        };
-        *slot = v;
-    }
-
-    /// Reads a TOML parameter file (see [`QpsoMpcParams::from_table`]).
-    pub fn from_toml_str(text: &str) -> Result<Self, BaselineError> {
-        let table: toml::Table =
-            toml::from_str(text).map_err(|e| BaselineError::ParamsFile(e.to_string()))?;
-        Self::from_table(&table)
-    }
-
-    /// Reads a parameter table: absent keys keep their defaults, the metadata keys of
-    /// [`auv_core::PARAMS_FILE_METADATA_KEYS`] are ignored, an unknown key is an error that
-    /// names it and lists the valid ones, a value of the wrong type is an error; the result
-    /// is validated ([`QpsoMpcParams::validate`]).
-    pub fn from_table(table: &toml::Table) -> Result<Self, BaselineError> {
-        let mut p = Self::default();
-        for (key, value) in table {
-            if auv_core::PARAMS_FILE_METADATA_KEYS.contains(&key.as_str()) {
-                continue;
-            }
-            let Some(&(name, kind)) = KEYS.iter().find(|(n, _)| n == key) else {
-                return Err(BaselineError::ParamsFile(format!(
-                    "unknown parameter `{key}`; the qpso-mpc parameters are {}",
-                    Self::names().join(", ")
-                )));
-            };
-            let wrong = |want: &str| {
-                BaselineError::ParamsFile(format!(
-                    "parameter `{name}` must be {want}, got {}",
-                    value.type_str()
-                ))
-            };
-            match (kind, value) {
-                (Kind::Float, toml::Value::Float(f)) => p.set_float(name, *f),
-                (Kind::Float, toml::Value::Integer(n)) => p.set_float(name, *n as f64),
-                (Kind::Float, _) => return Err(wrong("a number")),
-                (Kind::Int, toml::Value::Integer(n)) => {
-                    if *n < 0 {
-                        return Err(BaselineError::Setting {
-                            field: name.into(),
-                            value: *n as f64,
-                            rule: "must be a non-negative integer".into(),
-                        });
-                    }
-                    p.set_int(name, (*n as u64).min(usize::MAX as u64) as usize)
-                }
-                (Kind::Int, _) => return Err(wrong("an integer")),
-                (Kind::Bool, toml::Value::Boolean(b)) => p.set_bool(name, *b),
-                (Kind::Bool, _) => return Err(wrong("a boolean")),
-            }
-        }
-        p.validate()?;
-        Ok(p)
-    }
-
-    /// Every setting as a TOML table (file order; integers, floats and booleans).
-    pub fn to_table(&self) -> toml::Table {
-        KEYS.iter()
-            .map(|(n, _)| (n.to_string(), self.get(n)))
-            .collect()
     }
 
     /// Checks every setting; the error names the setting and its allowed range.
@@ -402,9 +258,113 @@ impl QpsoMpcParams {
     }
 }
 
+impl ParamVector for QpsoMpcParams {
+    type Error = BaselineError;
+    const CONTROLLER: &'static str = "qpso-mpc";
+    const LEN: usize = KEYS.len();
+
+    fn name(i: usize) -> Cow<'static, str> {
+        KEYS[i].0.into()
+    }
+
+    fn kind(i: usize) -> ParamKind {
+        KEYS[i].1
+    }
+
+    /// The box of each setting: counts in [1, [`MAX_COUNT`]] (particles from
+    /// [`QpsoMpcParams::min_particles`]), weights in [0, ∞), scales, T_s and ω in (0, ∞),
+    /// fractions in [0, 1], β in (0, e^γ), flags in {0, 1}. The rules across settings
+    /// (N_c ≤ N_p) and the open ends are [`QpsoMpcParams::validate`]'s.
+    fn bound(i: usize) -> ParamBound {
+        match KEYS[i] {
+            ("particles", _) => ParamBound::linear(Self::min_particles() as f64, MAX_COUNT as f64),
+            (_, ParamKind::Count) => ParamBound::linear(1.0, MAX_COUNT as f64),
+            (_, ParamKind::Flag) => ParamBound::linear(0.0, 1.0),
+            ("alpha_d" | "perturb_fraction", _) => ParamBound::linear(0.0, 1.0),
+            ("beta_start" | "beta_end", _) => ParamBound::linear(0.0, BETA_LIMIT),
+            _ => ParamBound::linear(0.0, f64::INFINITY),
+        }
+    }
+
+    /// The defaults ([`QpsoMpcParams::default`]: the MPC is hand-set, not tuned).
+    fn hand_set() -> Self {
+        Self::default()
+    }
+
+    fn to_vector(&self) -> Vec<f64> {
+        let c = |n: usize| n as f64;
+        let f = |b: bool| f64::from(u8::from(b));
+        vec![
+            c(self.horizon),
+            c(self.control_horizon),
+            self.sample_time,
+            c(self.substeps),
+            c(self.particles),
+            c(self.iterations),
+            self.w_v,
+            self.w_u,
+            self.w_delta,
+            self.w_terminal,
+            self.e_scale_pos,
+            self.e_scale_att,
+            self.v_scale_lin,
+            self.v_scale_ang,
+            self.delta_scale,
+            f(self.offset_free),
+            self.alpha_d,
+            f(self.warm_start),
+            f(self.ct_seed),
+            self.seed_omega,
+            self.perturb_fraction,
+            self.perturb_sigma,
+            self.beta_start,
+            self.beta_end,
+            c(self.sqp_iterations),
+        ]
+    }
+
+    fn from_vector_unchecked(v: &[f64]) -> Self {
+        let c = |x: f64| x as usize;
+        let f = |x: f64| x != 0.0;
+        Self {
+            horizon: c(v[0]),
+            control_horizon: c(v[1]),
+            sample_time: v[2],
+            substeps: c(v[3]),
+            particles: c(v[4]),
+            iterations: c(v[5]),
+            w_v: v[6],
+            w_u: v[7],
+            w_delta: v[8],
+            w_terminal: v[9],
+            e_scale_pos: v[10],
+            e_scale_att: v[11],
+            v_scale_lin: v[12],
+            v_scale_ang: v[13],
+            delta_scale: v[14],
+            offset_free: f(v[15]),
+            alpha_d: v[16],
+            warm_start: f(v[17]),
+            ct_seed: f(v[18]),
+            seed_omega: v[19],
+            perturb_fraction: v[20],
+            perturb_sigma: v[21],
+            beta_start: v[22],
+            beta_end: v[23],
+            sqp_iterations: c(v[24]),
+        }
+    }
+
+    /// [`QpsoMpcParams::validate`].
+    fn validate(&self) -> Result<(), BaselineError> {
+        QpsoMpcParams::validate(self)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use auv_core::ParamToml;
 
     #[test]
     fn table_round_trips_and_defaults_validate() {
@@ -412,13 +372,17 @@ mod tests {
         p.validate().unwrap();
         let t = p.to_table();
         assert_eq!(t.len(), KEYS.len());
+        assert_eq!(t["horizon"], toml::Value::Integer(10));
+        assert_eq!(t["offset_free"], toml::Value::Boolean(true));
         assert_eq!(QpsoMpcParams::from_table(&t).unwrap(), p);
         let text = toml::to_string(&t).unwrap();
         assert_eq!(QpsoMpcParams::from_toml_str(&text).unwrap(), p);
-        let q =
-            QpsoMpcParams::from_toml_str("horizon = 12\nw_u = 1\ncost = 3.0\noffset_free = false")
-                .unwrap();
+        assert_eq!(QpsoMpcParams::from_vector(&p.to_vector()).unwrap(), p);
+        let q = QpsoMpcParams::from_toml_str("horizon = 12\nw_u = 1\noffset_free = false").unwrap();
         assert_eq!((q.horizon, q.w_u, q.offset_free), (12, 1.0, false));
+        for (i, x) in p.to_vector().into_iter().enumerate() {
+            assert!(QpsoMpcParams::bound(i).contains(x), "{}", KEYS[i].0);
+        }
     }
 
     #[test]
@@ -442,6 +406,17 @@ mod tests {
         let e = QpsoMpcParams::from_toml_str("horizon = -1")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("horizon"), "{e}");
+        assert!(e.contains("horizon") && e.contains("non-negative"), "{e}");
+        let e = QpsoMpcParams::from_toml_str("control_horizon = 11")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("control_horizon") && e.contains("horizon = 10"),
+            "{e}"
+        );
+        let mut v = QpsoMpcParams::default().to_vector();
+        v[4] = 2.5;
+        let e = QpsoMpcParams::from_vector(&v).unwrap_err().to_string();
+        assert!(e.contains("particles") && e.contains("integer"), "{e}");
     }
 }
