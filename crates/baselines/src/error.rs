@@ -33,10 +33,10 @@ pub enum BaselineError {
     /// message.
     #[error("parameter file: {0}")]
     ParamsToml(toml::de::Error),
-    /// A parameter file whose keys or values are wrong (an unknown parameter, a value that
-    /// is not a number); the message names the key.
+    /// A parameter table whose keys or values are wrong (an unknown parameter, a value of
+    /// the wrong type); the message names the key.
     #[error("parameter file: {0}")]
-    ParamsFile(String),
+    ParamsFile(auv_core::ParamError),
     /// The QPSO optimiser behind the MPC refused its problem or settings; its error is shown
     /// in the message.
     #[error("QP solver: {0}")]

@@ -81,7 +81,7 @@ fn budget_study(seeds: u64, configs: Option<&str>) {
             .filter(|l| !l.contains("linear"))
             .collect::<Vec<_>>()
             .join("\n");
-        let p = QpsoMpcParams::from_toml_str(&text).expect("config");
+        let p = <QpsoMpcParams as auv_core::ParamToml>::from_toml_str(&text).expect("config");
         let (j0, pos, att, t0, d0) = run(&p, linear, None);
         let mut js = Vec::new();
         let mut tt = 0.0;
@@ -113,7 +113,7 @@ fn budget_study(seeds: u64, configs: Option<&str>) {
 /// One run, printed: `config` (TOML, `,` for newlines), `seed` (0 = calm).
 fn one_run(config: &str, seed: u64) {
     let cfg = config.replace(',', "\n");
-    let p = QpsoMpcParams::from_toml_str(&cfg).expect("config");
+    let p = <QpsoMpcParams as auv_core::ParamToml>::from_toml_str(&cfg).expect("config");
     let nominal = Remus::prestero();
     let traj = Trajectory::by_name("paper").expect("trajectory");
     let s = ClosedLoopSettings::for_trajectory(&traj);

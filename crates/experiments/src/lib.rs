@@ -8,7 +8,8 @@
 //! * [`closed_loop`]: the closed-loop runner ([`run_closed_loop`]) and its bound-aware
 //!   variant;
 //! * [`ComputedTorque`]: the exact-model yardstick controller;
-//! * [`controllers`]: controllers by name, and their tunable vectors ([`TunableSpace`]);
+//! * [`controllers`]: the typed registry of controllers ([`ControllerKind`], their typed
+//!   parameters [`ControllerParams`]) and their tunable vectors ([`TunableSpace`]);
 //! * [`protocol`]: the options between the well-posed defaults and the paper's literal case 1
 //!   ([`Protocol`]: step prefilter, start, overshoot definition, control period);
 //! * [`case`]: a prepared closed-loop case (vehicle, reference, disturbance realisation,
@@ -62,7 +63,7 @@ pub use closed_loop::{
     BoundedRun, ClosedLoopSettings, CostBound, DisturbanceSampling, Observer, RunResult,
     TraceRecorder, TraceRow, run_closed_loop, run_closed_loop_bounded,
 };
-pub use controllers::TunableSpace;
+pub use controllers::{ControllerKind, ControllerParams, TunableSpace};
 pub use ctc::{ComputedTorque, saturate_flagged};
 pub use error::{Error, ExperimentError, Result};
 pub use metrics::{Metrics, MetricsAccumulator};

@@ -4,6 +4,7 @@
 
 use crate::gains::{GainFormula, N2_COEFFICIENT_PROOF, StGains, n1, n2, st_gains};
 use crate::{AnsError, AnsParams};
+use auv_core::ParamVector as _;
 use auv_core::{
     Attitude, ControlInput, ControlOutput, Controller, Mat6, Measurement, NominalModel, Reference,
     SlidingFrame, Tau, body_state_inputs, saturate_demand,

@@ -22,10 +22,10 @@ pub enum AnsError {
     /// message.
     #[error("parameter file: {0}")]
     ParamsToml(toml::de::Error),
-    /// A parameter file whose keys or values are wrong (an unknown parameter, a value that
-    /// is not a number); the message names the key.
+    /// A parameter table whose keys or values are wrong (an unknown parameter, a value of
+    /// the wrong type); the message names the key.
     #[error("parameter file: {0}")]
-    ParamsFile(String),
+    ParamsFile(auv_core::ParamError),
     /// The RBF network rejected its configuration.
     #[error("RBF network: {0}")]
     Rbf(rbf_network::Error),
