@@ -19,10 +19,10 @@
 //! directly comparable with QPSO's.
 
 use super::QpsoMpcParams;
-use super::core::{MpcDiagnostics, MpcLoop};
+use super::controller::{InstantSolver, Mpc};
 use super::horizon::HorizonProblem;
 use crate::BaselineError;
-use auv_core::{ControlOutput, Controller, Measurement, Reference, Tau};
+use auv_core::Tau;
 use auv_dynamics::Remus;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -226,14 +226,36 @@ fn solve_box_qp(p: &DMatrix<f64>, q: &DVector<f64>) -> Result<Vec<f64>, Baseline
     }
 }
 
+/// The horizon solver of the linear MPC: from [`initial_plan`], `sqp_iterations` SQP
+/// iterations of [`solve_linearised`] (deterministic: no random stream).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SqpSolver;
+
+impl InstantSolver for SqpSolver {
+    const NAME: &'static str = "linear-mpc";
+    type Plan = LinearPlan;
+
+    fn solve(
+        &self,
+        problem: &HorizonProblem<'_>,
+        params: &QpsoMpcParams,
+        previous: Option<&[f64]>,
+        _instant: u64,
+    ) -> Result<LinearPlan, BaselineError> {
+        let z0 = initial_plan(problem, params, previous);
+        solve_linearised(problem, &z0, params.sqp_iterations)
+    }
+
+    /// The rollouts: the solve's, plus 3 for the seeds of [`initial_plan`].
+    fn summary(p: LinearPlan) -> (Vec<f64>, f64, f64, u64) {
+        (p.z, p.cost, p.initial_cost, p.rollouts + 3)
+    }
+}
+
 /// The linear MPC as a controller, `"linear-mpc"`: the same loop as [`crate::mpc::QpsoMpc`]
 /// (control instants every `sample_time`, hold, offset-free correction, warm start) with the
-/// horizon problem solved by [`solve_linearised`] (`sqp_iterations` SQP iterations). If a QP
-/// fails, it applies the better seed and counts the failure in the diagnostics.
-#[derive(Debug, Clone)]
-pub struct LinearMpc {
-    core: MpcLoop,
-}
+/// horizon problem solved by [`SqpSolver`]; [`Mpc::plan`] returns a [`LinearPlan`].
+pub type LinearMpc = Mpc<SqpSolver>;
 
 impl LinearMpc {
     /// As [`crate::mpc::QpsoMpc::new`] (no random stream: the method is deterministic).
@@ -243,42 +265,7 @@ impl LinearMpc {
         step: f64,
         tau_max: Tau,
     ) -> Result<Self, BaselineError> {
-        Ok(Self {
-            core: MpcLoop::new(params, nominal, step, tau_max)?,
-        })
-    }
-
-    /// The settings.
-    pub fn params(&self) -> &QpsoMpcParams {
-        &self.core.params
-    }
-
-    /// What the last instants computed.
-    pub fn diagnostics(&self) -> &MpcDiagnostics {
-        &self.core.diag
-    }
-
-    /// The horizon problem the controller would solve at `t` (see
-    /// [`crate::mpc::QpsoMpc::problem`]).
-    pub fn problem(
-        &self,
-        t: f64,
-        measured: &Measurement,
-        reference: &dyn Reference,
-    ) -> Result<HorizonProblem<'_>, BaselineError> {
-        self.core.problem(t, measured, reference)
-    }
-
-    /// Solves the horizon problem at `t` as the next instant would, without applying it.
-    pub fn plan(
-        &self,
-        t: f64,
-        measured: &Measurement,
-        reference: &dyn Reference,
-    ) -> Result<LinearPlan, BaselineError> {
-        let problem = self.core.problem(t, measured, reference)?;
-        let z0 = initial_plan(&problem, &self.core.params, self.core.previous.as_deref());
-        solve_linearised(&problem, &z0, self.core.params.sqp_iterations)
+        Self::with_solver(params, nominal, step, tau_max, SqpSolver)
     }
 }
 
@@ -300,36 +287,5 @@ pub fn initial_plan(
             }
         }
         None => ct,
-    }
-}
-
-impl Controller for LinearMpc {
-    fn name(&self) -> &str {
-        "linear-mpc"
-    }
-
-    fn period(&self) -> f64 {
-        self.core.step
-    }
-
-    fn reset(&mut self) {
-        self.core.reset();
-    }
-
-    fn control(
-        &mut self,
-        t: f64,
-        measured: &Measurement,
-        reference: &dyn Reference,
-    ) -> ControlOutput {
-        if !self.core.due(t) {
-            return self.core.held();
-        }
-        self.core
-            .run_instant(t, measured, reference, |problem, previous, params| {
-                let z0 = initial_plan(problem, params, previous);
-                solve_linearised(problem, &z0, params.sqp_iterations)
-                    .map(|p| (p.z, p.cost, p.initial_cost, p.rollouts + 3))
-            })
     }
 }

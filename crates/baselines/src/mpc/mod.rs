@@ -39,6 +39,7 @@
 //!
 //! Design choices, references and measured figures: `docs/baselines-mpc.md`.
 
+mod controller;
 mod core;
 mod horizon;
 mod linear;
@@ -46,7 +47,8 @@ mod params;
 mod qpso;
 
 pub use self::core::MpcDiagnostics;
+pub use controller::{InstantSolver, Mpc};
 pub use horizon::{HorizonProblem, NONFINITE_COST, StageResidual};
-pub use linear::{LinearMpc, LinearPlan, initial_plan, solve_linearised};
+pub use linear::{LinearMpc, LinearPlan, SqpSolver, initial_plan, solve_linearised};
 pub use params::{MAX_COUNT, QpsoMpcParams};
-pub use qpso::{Plan, QpsoMpc, initial_swarm, solve_qpso};
+pub use qpso::{Plan, QpsoMpc, QpsoSolver, initial_swarm, solve_qpso};

@@ -2,10 +2,10 @@
 //! instant (controllers spec §3.2).
 
 use super::QpsoMpcParams;
-use super::core::{MpcDiagnostics, MpcLoop};
+use super::controller::{InstantSolver, Mpc};
 use super::horizon::HorizonProblem;
 use crate::BaselineError;
-use auv_core::{ControlOutput, Controller, Measurement, Nu, Reference, Tau};
+use auv_core::Tau;
 use auv_dynamics::Remus;
 use metaheuristics::rng::{Rng, derive_seed};
 use metaheuristics::{Budget, Evaluation, Executor};
@@ -100,17 +100,36 @@ pub fn solve_qpso(
     })
 }
 
-/// QPSO-MPC (controllers spec §3.2; module docs of [`crate::mpc`]).
-///
-/// Re-plans every `sample_time` and holds its input between instants, while
-/// [`Controller::period`] reports the closed-loop step it was built for; outputs the
-/// generalised force τ, inside the box |τ| ≤ τ_max and passed through the same
-/// direction-preserving saturation as ANS.
-#[derive(Debug, Clone)]
-pub struct QpsoMpc {
-    core: MpcLoop,
-    seed: u64,
+/// The horizon solver of QPSO-MPC: [`solve_qpso`] with the instant's random stream,
+/// derived from (`seed`, instant) by SplitMix64.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct QpsoSolver {
+    /// The run's random seed.
+    pub seed: u64,
 }
+
+impl InstantSolver for QpsoSolver {
+    const NAME: &'static str = "qpso-mpc";
+    type Plan = Plan;
+
+    fn solve(
+        &self,
+        problem: &HorizonProblem<'_>,
+        params: &QpsoMpcParams,
+        previous: Option<&[f64]>,
+        instant: u64,
+    ) -> Result<Plan, BaselineError> {
+        solve_qpso(problem, params, previous, derive_seed(self.seed, instant))
+    }
+
+    fn summary(p: Plan) -> (Vec<f64>, f64, f64, u64) {
+        (p.z, p.cost, p.seed_cost, p.rollouts)
+    }
+}
+
+/// QPSO-MPC (module docs of [`crate::mpc`]): the MPC loop with the horizon problem solved
+/// by QPSO ([`QpsoSolver`]); [`Mpc::plan`] returns a [`Plan`].
+pub type QpsoMpc = Mpc<QpsoSolver>;
 
 impl QpsoMpc {
     /// A controller predicting with the `nominal` model, called every `step` seconds by the
@@ -123,83 +142,6 @@ impl QpsoMpc {
         tau_max: Tau,
         seed: u64,
     ) -> Result<Self, BaselineError> {
-        Ok(Self {
-            core: MpcLoop::new(params, nominal, step, tau_max)?,
-            seed,
-        })
-    }
-
-    /// The settings.
-    pub fn params(&self) -> &QpsoMpcParams {
-        &self.core.params
-    }
-
-    /// What the last instants computed.
-    pub fn diagnostics(&self) -> &MpcDiagnostics {
-        &self.core.diag
-    }
-
-    /// The current correction d̂.
-    pub fn d_hat(&self) -> &Nu {
-        &self.core.d_hat
-    }
-
-    /// The horizon problem the controller would solve at `t` for `measured` (its current
-    /// d̂ and last input), for comparisons; nothing changes.
-    pub fn problem(
-        &self,
-        t: f64,
-        measured: &Measurement,
-        reference: &dyn Reference,
-    ) -> Result<HorizonProblem<'_>, BaselineError> {
-        self.core.problem(t, measured, reference)
-    }
-
-    /// Solves the horizon problem at `t` as the next control instant would (same seeds and
-    /// random stream), without applying it: the controller's state does not change.
-    pub fn plan(
-        &self,
-        t: f64,
-        measured: &Measurement,
-        reference: &dyn Reference,
-    ) -> Result<Plan, BaselineError> {
-        let problem = self.core.problem(t, measured, reference)?;
-        solve_qpso(
-            &problem,
-            &self.core.params,
-            self.core.previous.as_deref(),
-            derive_seed(self.seed, self.core.diag.instants),
-        )
-    }
-}
-
-impl Controller for QpsoMpc {
-    fn name(&self) -> &str {
-        "qpso-mpc"
-    }
-
-    fn period(&self) -> f64 {
-        self.core.step
-    }
-
-    fn reset(&mut self) {
-        self.core.reset();
-    }
-
-    fn control(
-        &mut self,
-        t: f64,
-        measured: &Measurement,
-        reference: &dyn Reference,
-    ) -> ControlOutput {
-        if !self.core.due(t) {
-            return self.core.held();
-        }
-        let instant_seed = derive_seed(self.seed, self.core.diag.instants);
-        self.core
-            .run_instant(t, measured, reference, |problem, previous, params| {
-                solve_qpso(problem, params, previous, instant_seed)
-                    .map(|p| (p.z, p.cost, p.seed_cost, p.rollouts))
-            })
+        Self::with_solver(params, nominal, step, tau_max, QpsoSolver { seed })
     }
 }
