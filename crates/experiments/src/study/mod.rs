@@ -23,6 +23,29 @@
 //! [`table2`] (Table 2, Fig. 9, eq. 64) and [`tracking`] (Figs. 5–8). Protocol and choices:
 //! `docs/studies.md`.
 
+/// The run-level [`Study`] methods (`runs`, `key`, `run`, `runs_csv`) of a study whose runs
+/// are those of its `grid` field, which has inherent methods of the same names; `$record`
+/// is the study's record type. Used inside `impl Study for …` blocks.
+macro_rules! delegate_runs_to_grid {
+    ($record:ty) => {
+        fn runs(&self) -> usize {
+            self.grid.runs()
+        }
+
+        fn key(&self, i: usize) -> ::serde_json::Value {
+            self.grid.key(i)
+        }
+
+        fn run(&self, i: usize) -> Result<$record, $crate::ExperimentError> {
+            self.grid.run(i)
+        }
+
+        fn runs_csv(&self, records: &[(usize, &$record)]) -> String {
+            self.grid.runs_csv(records)
+        }
+    };
+}
+
 pub mod output;
 pub mod sensitivity;
 pub mod table2;

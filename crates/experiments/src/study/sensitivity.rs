@@ -499,21 +499,7 @@ impl Study for SensitivityStudy {
         json!(self)
     }
 
-    fn runs(&self) -> usize {
-        self.grid.runs()
-    }
-
-    fn key(&self, i: usize) -> serde_json::Value {
-        self.grid.key(i)
-    }
-
-    fn run(&self, i: usize) -> Result<GridRecord, ExperimentError> {
-        self.grid.run(i)
-    }
-
-    fn runs_csv(&self, records: &[(usize, &GridRecord)]) -> String {
-        self.grid.runs_csv(records)
-    }
+    delegate_runs_to_grid!(GridRecord);
 
     fn outputs(&self, records: &[&GridRecord]) -> Result<Vec<OutputFile>, ExperimentError> {
         let first = &self.grid.controllers[0];
@@ -882,21 +868,7 @@ impl Study for RobustnessStudy {
         json!(self)
     }
 
-    fn runs(&self) -> usize {
-        self.grid.runs()
-    }
-
-    fn key(&self, i: usize) -> serde_json::Value {
-        self.grid.key(i)
-    }
-
-    fn run(&self, i: usize) -> Result<GridRecord, ExperimentError> {
-        self.grid.run(i)
-    }
-
-    fn runs_csv(&self, records: &[(usize, &GridRecord)]) -> String {
-        self.grid.runs_csv(records)
-    }
+    delegate_runs_to_grid!(GridRecord);
 
     fn outputs(&self, records: &[&GridRecord]) -> Result<Vec<OutputFile>, ExperimentError> {
         let mut csv = String::from(

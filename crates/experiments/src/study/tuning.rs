@@ -201,6 +201,22 @@ struct Grid {
 }
 
 impl Grid {
+    /// The manifest's `config` of a study on this grid: `populations` as the study states
+    /// them (a list, or the choice among candidates).
+    fn config(
+        &self,
+        algorithms: &[Algorithm],
+        populations: serde_json::Value,
+    ) -> serde_json::Value {
+        json!({
+            "base": self.base,
+            "algorithms": algorithms.iter().map(|a| a.name()).collect::<Vec<_>>(),
+            "populations": populations,
+            "warm_start": false,
+            "derivation": "optimiser seed = derive_seed(S, 2r), case seed = derive_seed(S, 2r+1)",
+        })
+    }
+
     fn new(base: TuningBase, cells: Vec<Cell>) -> Result<Self, ExperimentError> {
         base.validate()?;
         if cells.is_empty() {
@@ -211,21 +227,7 @@ impl Grid {
             ));
         }
         for c in &cells {
-            let min = c
-                .algorithm
-                .configure(None)
-                .map_err(|e| ExperimentError::Optimiser(e.to_string()))?
-                .min_population();
-            if c.population < min {
-                return Err(ExperimentError::invalid(
-                    "populations",
-                    c.population as f64,
-                    format!(
-                        "{} needs a population of at least {min}",
-                        c.algorithm.name()
-                    ),
-                ));
-            }
+            check_population("populations", c.algorithm, c.population)?;
         }
         let space = TunableSpace::of(&base.controller)?;
         Ok(Self {
@@ -531,6 +533,27 @@ impl PopulationStudy {
     }
 }
 
+/// Checks that `algorithm` (with its default settings) can run with `population`; an
+/// error names `field`.
+pub(super) fn check_population(
+    field: &str,
+    algorithm: Algorithm,
+    population: usize,
+) -> Result<(), ExperimentError> {
+    let min = algorithm
+        .configure(None)
+        .map_err(|e| ExperimentError::Optimiser(e.to_string()))?
+        .min_population();
+    if population < min {
+        return Err(ExperimentError::invalid(
+            field,
+            population as f64,
+            format!("{} needs a population of at least {min}", algorithm.name()),
+        ));
+    }
+    Ok(())
+}
+
 fn check_distinct<T: PartialEq + std::fmt::Debug>(
     field: &str,
     v: &[T],
@@ -560,30 +583,10 @@ impl Study for PopulationStudy {
     }
 
     fn config(&self) -> serde_json::Value {
-        json!({
-            "base": self.grid.base,
-            "algorithms": self.algorithms.iter().map(|a| a.name()).collect::<Vec<_>>(),
-            "populations": self.populations,
-            "warm_start": false,
-            "derivation": "optimiser seed = derive_seed(S, 2r), case seed = derive_seed(S, 2r+1)",
-        })
+        self.grid.config(&self.algorithms, json!(self.populations))
     }
 
-    fn runs(&self) -> usize {
-        self.grid.runs()
-    }
-
-    fn key(&self, i: usize) -> serde_json::Value {
-        self.grid.key(i)
-    }
-
-    fn run(&self, i: usize) -> Result<TuningRecord, ExperimentError> {
-        self.grid.run(i)
-    }
-
-    fn runs_csv(&self, records: &[(usize, &TuningRecord)]) -> String {
-        self.grid.runs_csv(records)
-    }
+    delegate_runs_to_grid!(TuningRecord);
 
     fn outputs(&self, records: &[&TuningRecord]) -> Result<Vec<OutputFile>, ExperimentError> {
         let mut cells = Vec::new();
@@ -831,30 +834,10 @@ impl Study for ConvergenceStudy {
     }
 
     fn config(&self) -> serde_json::Value {
-        json!({
-            "base": self.grid.base,
-            "algorithms": self.algorithms.iter().map(|a| a.name()).collect::<Vec<_>>(),
-            "populations": self.choice,
-            "warm_start": false,
-            "derivation": "optimiser seed = derive_seed(S, 2r), case seed = derive_seed(S, 2r+1)",
-        })
+        self.grid.config(&self.algorithms, json!(self.choice))
     }
 
-    fn runs(&self) -> usize {
-        self.grid.runs()
-    }
-
-    fn key(&self, i: usize) -> serde_json::Value {
-        self.grid.key(i)
-    }
-
-    fn run(&self, i: usize) -> Result<TuningRecord, ExperimentError> {
-        self.grid.run(i)
-    }
-
-    fn runs_csv(&self, records: &[(usize, &TuningRecord)]) -> String {
-        self.grid.runs_csv(records)
-    }
+    delegate_runs_to_grid!(TuningRecord);
 
     fn outputs(&self, records: &[&TuningRecord]) -> Result<Vec<OutputFile>, ExperimentError> {
         let chosen = self.chosen(records)?;

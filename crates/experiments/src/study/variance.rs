@@ -111,21 +111,7 @@ impl VarianceStudy {
         for t in &self.tuned {
             crate::controllers::TunableSpace::of(&t.controller)?;
             case.controller(&t.controller, None)?;
-            let min = t
-                .algorithm
-                .configure(None)
-                .map_err(|e| ExperimentError::Optimiser(e.to_string()))?
-                .min_population();
-            if self.population < min {
-                return Err(ExperimentError::invalid(
-                    "pop",
-                    self.population as f64,
-                    format!(
-                        "{} needs a population of at least {min}",
-                        t.algorithm.name()
-                    ),
-                ));
-            }
+            super::tuning::check_population("pop", t.algorithm, self.population)?;
         }
         Ok(())
     }
