@@ -5,10 +5,14 @@
 use crate::PlotError;
 use crate::error::draw_err;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
+
+/// A chart on linear (or pre-mapped, see [`Axis`]) `f64` axes.
+pub(crate) type XyChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// DejaVu Sans (Debian's fonts-dejavu-core; licence in `fonts/LICENSE-DejaVu.txt`),
 /// embedded so that drawing needs no system font.

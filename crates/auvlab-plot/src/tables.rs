@@ -173,27 +173,28 @@ fn cell_of(csv: &Csv, r: usize, c: usize) -> Result<Cell, PlotError> {
     }
 }
 
-/// Table 1 from `convergence/table1.csv`: per iteration, each algorithm's mean best-so-far
-/// (ours) beside the paper's printed value.
-pub fn table1(s: &StudyDir) -> Result<Table, PlotError> {
-    let csv = s.csv("table1.csv")?;
-    let it = csv.col("iteration")?;
-    let summary = s.json("summary.json").ok();
-    let chosen = summary
-        .as_ref()
-        .and_then(|j| j.get("chosen_populations"))
-        .and_then(Value::as_object)
-        .cloned()
-        .unwrap_or_default();
+/// A study file's columns arranged as a table: ours beside the paper's.
+struct OursBesidePaper {
+    /// Our column names (neither a key nor `paper_*`), in file order.
+    ours: Vec<String>,
+    /// The table's column names.
+    columns: Vec<String>,
+    /// The table's rows.
+    rows: Vec<Vec<Cell>>,
+}
+
+/// The view of `csv` with the `keys` columns first, then each of our columns (every other
+/// column not named `paper_*`) followed by its `paper_` twin where the file has one.
+fn ours_beside_paper(csv: &Csv, keys: &[usize]) -> Result<OursBesidePaper, PlotError> {
     let ours: Vec<(usize, String)> = csv
         .headers
         .iter()
         .enumerate()
-        .filter(|(i, h)| *i != it && !h.starts_with("paper_"))
+        .filter(|(i, h)| !keys.contains(i) && !h.starts_with("paper_"))
         .map(|(i, h)| (i, h.clone()))
         .collect();
-    let mut columns = vec!["iteration".to_string()];
-    let mut src = vec![it];
+    let mut columns: Vec<String> = keys.iter().map(|&k| csv.headers[k].clone()).collect();
+    let mut src = keys.to_vec();
     for (i, a) in &ours {
         columns.push(a.clone());
         src.push(*i);
@@ -206,13 +207,37 @@ pub fn table1(s: &StudyDir) -> Result<Table, PlotError> {
     for r in 0..csv.rows.len() {
         rows.push(
             src.iter()
-                .map(|&c| cell_of(&csv, r, c))
+                .map(|&c| cell_of(csv, r, c))
                 .collect::<Result<Vec<_>, _>>()?,
         );
     }
+    Ok(OursBesidePaper {
+        ours: ours.into_iter().map(|(_, a)| a).collect(),
+        columns,
+        rows,
+    })
+}
+
+/// Table 1 from `convergence/table1.csv`: per iteration, each algorithm's mean best-so-far
+/// (ours) beside the paper's printed value.
+pub fn table1(s: &StudyDir) -> Result<Table, PlotError> {
+    let csv = s.csv("table1.csv")?;
+    let it = csv.col("iteration")?;
+    let summary = s.json("summary.json").ok();
+    let chosen = summary
+        .as_ref()
+        .and_then(|j| j.get("chosen_populations"))
+        .and_then(Value::as_object)
+        .cloned()
+        .unwrap_or_default();
+    let OursBesidePaper {
+        ours,
+        columns,
+        rows,
+    } = ours_beside_paper(&csv, &[it])?;
     let ns: Vec<String> = ours
         .iter()
-        .map(|(_, a)| match chosen.get(a).and_then(Value::as_u64) {
+        .map(|a| match chosen.get(a).and_then(Value::as_u64) {
             Some(n) => format!("{a} N = {n}"),
             None => a.clone(),
         })
@@ -244,31 +269,7 @@ pub fn table1(s: &StudyDir) -> Result<Table, PlotError> {
 pub fn table2(s: &StudyDir) -> Result<Table, PlotError> {
     let csv = s.csv("table2.csv")?;
     let (cs, ck) = (csv.col("sample")?, csv.col("seed")?);
-    let ours: Vec<(usize, String)> = csv
-        .headers
-        .iter()
-        .enumerate()
-        .filter(|(i, h)| *i != cs && *i != ck && !h.starts_with("paper_"))
-        .map(|(i, h)| (i, h.clone()))
-        .collect();
-    let mut columns = vec!["sample".to_string(), "seed".to_string()];
-    let mut src = vec![cs, ck];
-    for (i, c) in &ours {
-        columns.push(c.clone());
-        src.push(*i);
-        if let Ok(p) = csv.col(&format!("paper_{c}")) {
-            columns.push(format!("paper_{c}"));
-            src.push(p);
-        }
-    }
-    let mut rows = Vec::new();
-    for r in 0..csv.rows.len() {
-        rows.push(
-            src.iter()
-                .map(|&c| cell_of(&csv, r, c))
-                .collect::<Result<Vec<_>, _>>()?,
-        );
-    }
+    let OursBesidePaper { columns, rows, .. } = ours_beside_paper(&csv, &[cs, ck])?;
     Ok(Table {
         title: "Table 2 — cost J of eq. (58) per sample, the four controllers on case 1 (ours beside the paper's)".into(),
         columns,

@@ -11,6 +11,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::collections::BTreeMap;
+use std::ops::Range;
 
 fn push_unique(v: &mut Vec<String>, s: &str) {
     if !v.iter().any(|x| x == s) {
@@ -311,24 +312,7 @@ impl Figure for Fig9 {
             lo: 0.0,
             hi: 1.1 * hi.max(1e-9),
         };
-        let mut chart = ChartBuilder::on(&b)
-            .margin(10)
-            .x_label_area_size(80)
-            .y_label_area_size(80)
-            .build_cartesian_2d(0f64..nc, axis.range())
-            .map_err(draw_err)?;
-        let ylab = |v: &f64| fmt_tick(*v);
-        chart
-            .configure_mesh()
-            .max_light_lines(0)
-            .disable_x_mesh()
-            .x_labels(0)
-            .y_desc("mean J")
-            .y_label_formatter(&ylab)
-            .axis_desc_style(font(15.0))
-            .label_style(font(13.0))
-            .draw()
-            .map_err(draw_err)?;
+        let mut chart = mean_j_bars(&b, (80, 80), nc, axis.range())?;
         let base = 0.0;
         for (i, c) in self.ctls.iter().enumerate() {
             let col = controller_colour(&c.name);
@@ -435,24 +419,7 @@ impl Figure for Fig9 {
             .iter()
             .filter_map(|c| c.split.map(|(t, s)| t + s))
             .fold(1e-9f64, f64::max);
-        let mut chart = ChartBuilder::on(&c)
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0f64..nc, 0f64..top_v * 1.12)
-            .map_err(draw_err)?;
-        let fm = |v: &f64| fmt_tick(*v);
-        chart
-            .configure_mesh()
-            .max_light_lines(0)
-            .disable_x_mesh()
-            .x_labels(0)
-            .y_desc("mean J")
-            .y_label_formatter(&fm)
-            .axis_desc_style(font(15.0))
-            .label_style(font(13.0))
-            .draw()
-            .map_err(draw_err)?;
+        let mut chart = mean_j_bars(&c, (40, 70), nc, 0f64..top_v * 1.12)?;
         for (i, k) in self.ctls.iter().enumerate() {
             let x = i as f64 + 0.5;
             let col = controller_colour(&k.name);
@@ -484,6 +451,35 @@ impl Figure for Fig9 {
         }
         Ok(())
     }
+}
+
+/// A chart of `n` bars of mean J on `area` (margin 10, label areas `(below, left)`): one
+/// unit of x a bar, no x labels or vertical mesh lines, `y` linear with [`fmt_tick`] ticks.
+fn mean_j_bars<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    (below, left): (u32, u32),
+    n: f64,
+    y: Range<f64>,
+) -> Result<XyChart<'a, DB>, PlotError> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(below)
+        .y_label_area_size(left)
+        .build_cartesian_2d(0f64..n, y)
+        .map_err(draw_err)?;
+    let ylab = |v: &f64| fmt_tick(*v);
+    chart
+        .configure_mesh()
+        .max_light_lines(0)
+        .disable_x_mesh()
+        .x_labels(0)
+        .y_desc("mean J")
+        .y_label_formatter(&ylab)
+        .axis_desc_style(font(15.0))
+        .label_style(font(13.0))
+        .draw()
+        .map_err(draw_err)?;
+    Ok(chart)
 }
 
 // ---------------------------------------------------------------------------------------

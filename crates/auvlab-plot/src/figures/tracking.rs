@@ -11,6 +11,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde_json::Value;
 use std::collections::BTreeMap;
+use std::ops::Range;
 
 /// One closed-loop run's time series.
 #[derive(Debug, Clone)]
@@ -161,6 +162,71 @@ fn legend_entries(runs: &[Run]) -> Vec<(Key, String)> {
     e
 }
 
+/// A panel's chart on `x` × `y` (margin 10, label areas 40 below and 60 left) with its mesh
+/// drawn: no light lines, the axis descriptions `desc` (x, y), ticks by [`fmt_tick`].
+fn panel_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    x: Range<f64>,
+    y: Range<f64>,
+    desc: (&str, &str),
+) -> Result<XyChart<'a, DB>, PlotError> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x, y)
+        .map_err(draw_err)?;
+    let fm = |v: &f64| fmt_tick(*v);
+    chart
+        .configure_mesh()
+        .max_light_lines(0)
+        .x_desc(desc.0)
+        .y_desc(desc.1)
+        .x_label_formatter(&fm)
+        .y_label_formatter(&fm)
+        .axis_desc_style(font(15.0))
+        .label_style(font(13.0))
+        .draw()
+        .map_err(draw_err)?;
+    Ok(chart)
+}
+
+/// Each run's curve `point(run, sample)` (at most 700 samples) in its controller's colour,
+/// the first run drawn last, on top.
+fn draw_paths<DB: DrawingBackend>(
+    chart: &mut XyChart<'_, DB>,
+    runs: &[Run],
+    point: impl Fn(&Run, usize) -> (f64, f64),
+) -> Result<(), PlotError> {
+    for r in runs.iter().rev() {
+        chart
+            .draw_series(LineSeries::new(
+                thin(r.t.len(), 700).into_iter().map(|i| point(r, i)),
+                controller_colour(&r.controller).stroke_width(2),
+            ))
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+/// The reference path of `run` seen from above (east, north), dashed black.
+fn draw_plan_reference<DB: DrawingBackend>(
+    chart: &mut XyChart<'_, DB>,
+    run: &Run,
+) -> Result<(), PlotError> {
+    chart
+        .draw_series(DashedLineSeries::new(
+            thin(run.t.len(), 900)
+                .into_iter()
+                .map(|i| (run.reference[1][i], run.reference[0][i])),
+            7,
+            5,
+            BLACK.stroke_width(2),
+        ))
+        .map_err(draw_err)?;
+    Ok(())
+}
+
 // ---------------------------------------------------------------------------------------
 // Fig. 5
 
@@ -254,16 +320,7 @@ impl Figure for Fig5 {
                 .draw()
                 .map_err(draw_err)?;
             // The first controller (ANSIGWO) drawn last, on top; the reference above all.
-            for r in self.runs.iter().rev() {
-                chart
-                    .draw_series(LineSeries::new(
-                        thin(r.t.len(), 700)
-                            .into_iter()
-                            .map(|i| (r.t[i], r.eta[j][i] * scale)),
-                        controller_colour(&r.controller).stroke_width(2),
-                    ))
-                    .map_err(draw_err)?;
-            }
+            draw_paths(&mut chart, &self.runs, |r, i| (r.t[i], r.eta[j][i] * scale))?;
             chart
                 .draw_series(DashedLineSeries::new(
                     thin(refr.t.len(), 700)
@@ -565,16 +622,7 @@ impl Figure for PathMap {
             }
         }
         let r0 = &self.runs[0];
-        chart
-            .draw_series(DashedLineSeries::new(
-                thin(r0.t.len(), 900)
-                    .into_iter()
-                    .map(|i| (r0.reference[1][i], r0.reference[0][i])),
-                7,
-                5,
-                BLACK.stroke_width(2),
-            ))
-            .map_err(draw_err)?;
+        draw_plan_reference(&mut chart, r0)?;
         chart
             .draw_series(std::iter::once(Cross::new(
                 (r0.eta[1][0], r0.eta[0][0]),
@@ -677,49 +725,14 @@ impl Figure for Fig7 {
         legend(&leg, &entries)?;
         let (left, right) = main.split_horizontally(700);
         let (top, bottom) = right.split_vertically(right.dim_in_pixel().1 / 2);
-        let fm = |v: &f64| fmt_tick(*v);
         // (a) plan view, equal metres on both axes.
         let a = panel(&left, "(a) plan view")?;
         let (w, h) = a.dim_in_pixel();
         let ((e0, e1), (n0, n1)) = local_box(&self.runs, (w as f64 - 80.0) / (h as f64 - 60.0));
-        let mut chart = ChartBuilder::on(&a)
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(e0..e1, n0..n1)
-            .map_err(draw_err)?;
-        chart
-            .configure_mesh()
-            .max_light_lines(0)
-            .x_desc("east, y (m)")
-            .y_desc("north, x (m)")
-            .x_label_formatter(&fm)
-            .y_label_formatter(&fm)
-            .axis_desc_style(font(15.0))
-            .label_style(font(13.0))
-            .draw()
-            .map_err(draw_err)?;
-        for r in self.runs.iter().rev() {
-            chart
-                .draw_series(LineSeries::new(
-                    thin(r.t.len(), 700)
-                        .into_iter()
-                        .map(|i| (r.eta[1][i], r.eta[0][i])),
-                    controller_colour(&r.controller).stroke_width(2),
-                ))
-                .map_err(draw_err)?;
-        }
+        let mut chart = panel_chart(&a, e0..e1, n0..n1, ("east, y (m)", "north, x (m)"))?;
+        draw_paths(&mut chart, &self.runs, |r, i| (r.eta[1][i], r.eta[0][i]))?;
         let r0 = &self.runs[0];
-        chart
-            .draw_series(DashedLineSeries::new(
-                thin(r0.t.len(), 900)
-                    .into_iter()
-                    .map(|i| (r0.reference[1][i], r0.reference[0][i])),
-                7,
-                5,
-                BLACK.stroke_width(2),
-            ))
-            .map_err(draw_err)?;
+        draw_plan_reference(&mut chart, r0)?;
         let (p0, d) = self.line();
         let along = |r: &Run, i: usize| (r.eta[0][i] - p0.0) * d.0 + (r.eta[1][i] - p0.1) * d.1;
         let cross = |r: &Run, i: usize| -(r.eta[0][i] - p0.0) * d.1 + (r.eta[1][i] - p0.1) * d.0;
@@ -744,33 +757,13 @@ impl Figure for Fig7 {
         )
         .unwrap_or((0.0, 1.0));
         let (zlo, zhi) = padded(zlo, zhi, 0.1);
-        let mut chart = ChartBuilder::on(&b)
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(smin..smax, zhi..zlo)
-            .map_err(draw_err)?;
-        chart
-            .configure_mesh()
-            .max_light_lines(0)
-            .x_desc("along the line (m)")
-            .y_desc("depth z (m, down)")
-            .x_label_formatter(&fm)
-            .y_label_formatter(&fm)
-            .axis_desc_style(font(15.0))
-            .label_style(font(13.0))
-            .draw()
-            .map_err(draw_err)?;
-        for r in self.runs.iter().rev() {
-            chart
-                .draw_series(LineSeries::new(
-                    thin(r.t.len(), 700)
-                        .into_iter()
-                        .map(|i| (along(r, i), r.eta[2][i])),
-                    controller_colour(&r.controller).stroke_width(2),
-                ))
-                .map_err(draw_err)?;
-        }
+        let mut chart = panel_chart(
+            &b,
+            smin..smax,
+            zhi..zlo,
+            ("along the line (m)", "depth z (m, down)"),
+        )?;
+        draw_paths(&mut chart, &self.runs, |r, i| (along(r, i), r.eta[2][i]))?;
         let ref_along =
             |i: usize| (r0.reference[0][i] - p0.0) * d.0 + (r0.reference[1][i] - p0.1) * d.1;
         chart
@@ -802,33 +795,8 @@ impl Figure for Fig7 {
         )
         .unwrap_or((-1.0, 1.0));
         let (clo, chi) = padded(clo, chi, 0.1);
-        let mut chart = ChartBuilder::on(&c)
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0f64..tmax, clo..chi)
-            .map_err(draw_err)?;
-        chart
-            .configure_mesh()
-            .max_light_lines(0)
-            .x_desc("t (s)")
-            .y_desc("cross-track (m)")
-            .x_label_formatter(&fm)
-            .y_label_formatter(&fm)
-            .axis_desc_style(font(15.0))
-            .label_style(font(13.0))
-            .draw()
-            .map_err(draw_err)?;
-        for r in self.runs.iter().rev() {
-            chart
-                .draw_series(LineSeries::new(
-                    thin(r.t.len(), 700)
-                        .into_iter()
-                        .map(|i| (r.t[i], cross(r, i))),
-                    controller_colour(&r.controller).stroke_width(2),
-                ))
-                .map_err(draw_err)?;
-        }
+        let mut chart = panel_chart(&c, 0f64..tmax, clo..chi, ("t (s)", "cross-track (m)"))?;
+        draw_paths(&mut chart, &self.runs, |r, i| (r.t[i], cross(r, i)))?;
         chart
             .draw_series(DashedLineSeries::new(
                 vec![(0.0, 0.0), (tmax, 0.0)],
