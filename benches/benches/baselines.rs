@@ -4,7 +4,7 @@
 //! them. QPSO-MPC and the linear MPC have their own bench (`mpc`): they are three to four
 //! orders of magnitude slower per step.
 
-use auv_core::{Eta, Measurement, Nu};
+use auvlab_benches::off_reference_measurement;
 use criterion::{Criterion, criterion_group, criterion_main};
 use disturbances::Preset;
 use experiments::Case;
@@ -12,10 +12,7 @@ use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let case = Case::standard("paper", Some(Preset::Paper), 7).expect("case");
-    let m = Measurement {
-        eta: Eta::new(3.0, 1.0, 0.8, 0.9, 0.7, 0.8),
-        nu: Nu::new(1.0, 0.5, 0.1, 0.1, 0.05, 0.02),
-    };
+    let m = off_reference_measurement();
     let mut g = c.benchmark_group("baselines");
     g.sample_size(30);
     for name in ["ans", "anfsga", "anfsmc"] {

@@ -3,25 +3,18 @@
 //! sampling modes), and one controller step; the same for the ANS controller (the paper's
 //! law, crate `smc-controller`), which is what the optimisers will call millions of times.
 
-use auv_core::{Controller, Eta, Measurement, NoDisturbance, Nu};
+use auv_core::{Controller, NoDisturbance};
 use auv_dynamics::Remus;
+use auvlab_benches::{off_reference_measurement, paper_case, paper_disturbance, run_cost};
 use criterion::{Criterion, criterion_group, criterion_main};
-use disturbances::{DisturbanceConfig, Preset};
 use experiments::{
-    ClosedLoopSettings, ComputedTorque, DEFAULT_TAU_MAX, DisturbanceSampling, Trajectory,
-    run_closed_loop,
+    ClosedLoopSettings, ComputedTorque, DEFAULT_TAU_MAX, DisturbanceSampling, run_closed_loop,
 };
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let nominal = Remus::prestero();
-    let traj = Trajectory::by_name("paper").expect("trajectory");
-    let settings = ClosedLoopSettings::for_trajectory(&traj);
-    let run = DisturbanceConfig::from_preset(Preset::Paper, 7)
-        .resolve()
-        .expect("preset")
-        .realise(nominal.params(), settings.duration + 1.0)
-        .expect("realisation");
+    let (nominal, traj, settings) = paper_case();
+    let run = paper_disturbance(nominal.params(), settings.duration + 1.0, None);
     let plant = Remus::new(run.plant.clone()).expect("plant");
     let mut ctc = ComputedTorque::new(nominal.clone(), 5.0, settings.step, DEFAULT_TAU_MAX)
         .expect("controller");
@@ -30,16 +23,13 @@ fn bench(c: &mut Criterion) {
     g.sample_size(30);
     g.bench_function("ctc paper 20 s, no disturbance", |b| {
         b.iter(|| {
-            let r = run_closed_loop(
+            black_box(run_cost(
                 &nominal,
                 &NoDisturbance,
                 &mut ctc,
                 &traj,
                 &settings,
-                &mut (),
-            )
-            .expect("run");
-            black_box(r.metrics.cost)
+            ))
         })
     });
     for (label, sampling) in [
@@ -51,17 +41,10 @@ fn bench(c: &mut Criterion) {
             ..settings
         };
         g.bench_function(format!("ctc paper 20 s, paper preset, {label}"), |b| {
-            b.iter(|| {
-                let r = run_closed_loop(&plant, &run.disturbance, &mut ctc, &traj, &s, &mut ())
-                    .expect("run");
-                black_box(r.metrics.cost)
-            })
+            b.iter(|| black_box(run_cost(&plant, &run.disturbance, &mut ctc, &traj, &s)))
         });
     }
-    let m = Measurement {
-        eta: Eta::new(3.0, 1.0, 0.8, 0.9, 0.7, 0.8),
-        nu: Nu::new(1.0, 0.5, 0.1, 0.1, 0.05, 0.02),
-    };
+    let m = off_reference_measurement();
     g.bench_function("ctc one control step", |b| {
         b.iter(|| black_box(ctc.control(black_box(7.3), black_box(&m), &traj)))
     });
@@ -74,31 +57,25 @@ fn bench(c: &mut Criterion) {
     g.bench_function("ans paper 20 s, no disturbance", |b| {
         b.iter(|| {
             ans.reset();
-            let r = run_closed_loop(
+            black_box(run_cost(
                 &nominal,
                 &NoDisturbance,
                 ans.as_mut(),
                 &traj,
                 &settings,
-                &mut (),
-            )
-            .expect("run");
-            black_box(r.metrics.cost)
+            ))
         })
     });
     g.bench_function("ans paper 20 s, paper preset, held per step", |b| {
         b.iter(|| {
             ans.reset();
-            let r = run_closed_loop(
+            black_box(run_cost(
                 &plant,
                 &run.disturbance,
                 ans.as_mut(),
                 &traj,
                 &settings,
-                &mut (),
-            )
-            .expect("run");
-            black_box(r.metrics.cost)
+            ))
         })
     });
     // The floor under any controller: the ANS run's forces replayed open loop (the same
@@ -119,16 +96,13 @@ fn bench(c: &mut Criterion) {
         "replayed ans forces paper 20 s, paper preset, held per step",
         |b| {
             b.iter(|| {
-                let r = run_closed_loop(
+                black_box(run_cost(
                     &plant,
                     &run.disturbance,
                     &mut replay,
                     &traj,
                     &settings,
-                    &mut (),
-                )
-                .expect("run");
-                black_box(r.metrics.cost)
+                ))
             })
         },
     );

@@ -3,8 +3,9 @@
 
 use auv_core::{Disturbance, Disturbed, Rk4, VehicleDynamics};
 use auv_dynamics::{QuaternionForm, Remus, RemusParams, VehicleState};
+use auvlab_benches::paper_disturbance;
 use criterion::{Criterion, criterion_group, criterion_main};
-use disturbances::{DisturbanceConfig, Preset};
+use disturbances::WaveOverrides;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -20,32 +21,24 @@ fn bench(c: &mut Criterion) {
     let input = remus.actuators(0.05, -0.02);
     let snap = form.snapshot(&x0);
 
-    let mut full = DisturbanceConfig::from_preset(Preset::Paper, 7);
-    full.waves = Some(disturbances::WaveOverrides {
-        components: Some(20),
-        ..Default::default()
-    });
-    let full = full
-        .resolve()
-        .expect("valid")
-        .realise(&nominal, 3600.0)
-        .expect("realise");
-    let mut atten = DisturbanceConfig::from_preset(Preset::Paper, 7);
-    atten.waves = Some(disturbances::WaveOverrides {
-        components: Some(20),
-        depth_attenuation: Some(true),
-        ..Default::default()
-    });
-    let atten = atten
-        .resolve()
-        .expect("valid")
-        .realise(&nominal, 3600.0)
-        .expect("realise");
-    let paper = DisturbanceConfig::from_preset(Preset::Paper, 7)
-        .resolve()
-        .expect("valid")
-        .realise(&nominal, 3600.0)
-        .expect("realise");
+    let full = paper_disturbance(
+        &nominal,
+        3600.0,
+        Some(WaveOverrides {
+            components: Some(20),
+            ..Default::default()
+        }),
+    );
+    let atten = paper_disturbance(
+        &nominal,
+        3600.0,
+        Some(WaveOverrides {
+            components: Some(20),
+            depth_attenuation: Some(true),
+            ..Default::default()
+        }),
+    );
+    let paper = paper_disturbance(&nominal, 3600.0, None);
 
     let mut g = c.benchmark_group("disturbances");
     g.bench_function("rk4_step_quaternion_form", |b| {

@@ -4,16 +4,14 @@
 //! whole 20-s closed-loop run of case 1 with QPSO-MPC.
 
 use auv_core::{Controller, Measurement, NoDisturbance, Nu, Reference, Tau};
-use auv_dynamics::Remus;
+use auvlab_benches::{paper_case, run_cost};
 use baselines::mpc::{HorizonProblem, LinearMpc, QpsoMpc, QpsoMpcParams, initial_plan};
 use criterion::{Criterion, criterion_group, criterion_main};
-use experiments::{ClosedLoopSettings, DEFAULT_TAU_MAX, Trajectory, run_closed_loop};
+use experiments::DEFAULT_TAU_MAX;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let nominal = Remus::prestero();
-    let traj = Trajectory::by_name("paper").expect("trajectory");
-    let settings = ClosedLoopSettings::for_trajectory(&traj);
+    let (nominal, traj, settings) = paper_case();
     let params = QpsoMpcParams::default();
     // A state on the reference at t = 8 s.
     let t = 8.0;
@@ -56,16 +54,13 @@ fn bench(c: &mut Criterion) {
             .expect("controller");
         b.iter(|| {
             ctrl.reset();
-            let r = run_closed_loop(
+            black_box(run_cost(
                 &nominal,
                 &NoDisturbance,
                 &mut ctrl,
                 &traj,
                 &settings,
-                &mut (),
-            )
-            .expect("run");
-            black_box(r.metrics.cost)
+            ))
         })
     });
     g.finish();
