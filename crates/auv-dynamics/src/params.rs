@@ -178,6 +178,24 @@ pub struct RemusParams {
     pub delta_max: f64,
 }
 
+/// The fields [`RemusParams::validate`] requires positive, in the order of
+/// [`RemusParams::numeric_fields`].
+const POSITIVE: [&str; 13] = [
+    "g",
+    "rho",
+    "weight",
+    "buoyancy",
+    "mass",
+    "length",
+    "diameter",
+    "af",
+    "ixx",
+    "iyy",
+    "izz",
+    "s_fin",
+    "delta_max",
+];
+
 impl RemusParams {
     /// Prestero's REMUS 100 (the embedded default).
     pub fn prestero() -> Self {
@@ -298,27 +316,13 @@ impl RemusParams {
     /// inertias, the fin area and the fin limit positive; the fin limit below π/2. The mass
     /// matrix's positive definiteness is checked when a model is built from the parameters.
     pub fn validate(&self) -> Result<(), DynamicsError> {
-        for (name, v) in self.numeric_fields() {
+        let fields = self.numeric_fields();
+        for (name, v) in fields {
             if !v.is_finite() {
                 return Err(DynamicsError::invalid(name, v, "must be finite"));
             }
         }
-        let positive = [
-            ("g", self.g),
-            ("rho", self.rho),
-            ("weight", self.weight),
-            ("buoyancy", self.buoyancy),
-            ("mass", self.mass),
-            ("length", self.length),
-            ("diameter", self.diameter),
-            ("af", self.af),
-            ("ixx", self.ixx),
-            ("iyy", self.iyy),
-            ("izz", self.izz),
-            ("s_fin", self.s_fin),
-            ("delta_max", self.delta_max),
-        ];
-        for (name, v) in positive {
+        for (name, v) in fields.into_iter().filter(|(n, _)| POSITIVE.contains(n)) {
             if v <= 0.0 {
                 return Err(DynamicsError::invalid(name, v, "must be > 0"));
             }
@@ -337,5 +341,21 @@ impl RemusParams {
 impl Default for RemusParams {
     fn default() -> Self {
         Self::prestero()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positive_fields_are_numeric_fields_in_their_order() {
+        let names: Vec<&str> = RemusParams::prestero()
+            .numeric_fields()
+            .iter()
+            .map(|(n, _)| *n)
+            .filter(|n| POSITIVE.contains(n))
+            .collect();
+        assert_eq!(names, POSITIVE);
     }
 }
