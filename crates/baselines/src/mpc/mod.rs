@@ -42,6 +42,7 @@
 //! Design choices, references and measured figures:
 //! `docs/baselines.md#qpso-mpc-and-the-clarabel-linear-mpc-baselinesmpc`.
 
+mod controller;
 mod core;
 mod horizon;
 mod linear;
@@ -49,7 +50,8 @@ mod params;
 mod qpso;
 
 pub use self::core::MpcDiagnostics;
+pub use controller::{InstantSolver, Mpc};
 pub use horizon::{HorizonProblem, NONFINITE_COST, StageResidual};
-pub use linear::{LinearMpc, LinearPlan, initial_plan, solve_linearised};
+pub use linear::{LinearMpc, LinearPlan, SqpSolver, initial_plan, solve_linearised};
 pub use params::{MAX_COUNT, QpsoMpcParams};
-pub use qpso::{Plan, QpsoMpc, initial_swarm, solve_qpso};
+pub use qpso::{Plan, QpsoMpc, QpsoSolver, initial_swarm, solve_qpso};
