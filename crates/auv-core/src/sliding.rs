@@ -7,7 +7,7 @@
 //! ```text
 //! e = η_d − η (angles wrapped),  ė = η̇_d − J(η)ν,  s = ė + Λe           (paper eq. (9))
 //! f̂ = J̇ν + J(η) â   (â: the controller's estimate of the body acceleration of every
-//!                     non-control force, one estimator per body axis)     (paper eqs. (8), (11))
+//!                     non-control force, one estimator per body axis)     (paper eq. (8), eq. (11))
 //! a = η̈_d + Λė − f̂ + (the controller's switching term)                    (paper eq. (10))
 //! τ = M₀ J(η)⁻¹ a   (= JᵀM_η a), then direction-preserving saturation      (paper eq. (10))
 //! estimator j adapts on (J(η)ᵀ s)_j, only on unsaturated steps

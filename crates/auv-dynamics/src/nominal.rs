@@ -4,7 +4,7 @@ use crate::Remus;
 use auv_core::{Mat6, NominalModel, Nu, Tau, Vec3};
 
 /// The REMUS model with its own parameters as a controller's nominal model: M₀ = M_s of
-/// paper eq. (A.1) (rigid body plus added mass) and the zero-current free forces
+/// Prestero's (2001) eq. (A.1) (rigid body plus added mass) and the zero-current free forces
 /// [`Remus::free_forces`].
 impl NominalModel for Remus {
     #[inline]

@@ -156,13 +156,14 @@ mod tests {
 
     #[test]
     fn a_vehicle_at_rest_on_its_set_point_tracks() {
-        // At rest at the origin with τ = 0, the errors from η_d = 0 are the vehicle's slow
-        // buoyant drift only.
+        // At rest at the origin with τ = 0, the errors from η_d = 0 are the vehicle's
+        // buoyant drift only (the default REMUS is slightly positively buoyant: it rises
+        // about 1 m in these 6 s).
         let (r, trace) = run(&Hold(Eta::zeros()), Tau::zeros());
         let (pos, att) = peak_errors(&r).unwrap();
-        assert!(pos < 1.0 && att < 0.2, "{pos} {att}");
+        assert!(pos < 2.0 && att < 0.2, "{pos} {att}");
         let loose = TrackingLimits {
-            position: 1.0,
+            position: 2.0,
             attitude: 0.2,
             ..TrackingLimits::ACCEPTANCE
         };
@@ -187,7 +188,7 @@ mod tests {
     fn a_force_beyond_the_limits_fails_the_check() {
         let (r, trace) = run(&Hold(Eta::zeros()), Tau::new(1e-6, 0.0, 0.0, 0.0, 0.0, 0.0));
         let loose = TrackingLimits {
-            position: 1.0,
+            position: 2.0,
             attitude: 0.2,
             ..TrackingLimits::ACCEPTANCE
         };

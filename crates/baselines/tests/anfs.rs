@@ -92,16 +92,16 @@ fn saturated_steps_freeze_the_adaptation_anfsmc() {
     let mut c = anfsmc(Tau::repeat(1.0));
     let w0: Vec<[f64; 49]> = (0..6).map(|j| *c.consequents(j)).collect();
     assert!(c.control(0.0, &measurement(), &target).saturated);
-    for j in 0..6 {
-        assert_eq!(c.consequents(j), &w0[j]);
+    for (j, w) in w0.iter().enumerate() {
+        assert_eq!(c.consequents(j), w);
     }
     let mut c = anfsmc(Tau::repeat(1e9));
     assert!(!c.control(0.0, &measurement(), &target).saturated);
     assert_ne!(c.consequents(0), &w0[0]);
     c.control(DT, &measurement(), &target);
     c.reset();
-    for j in 0..6 {
-        assert_eq!(c.consequents(j), &w0[j]);
+    for (j, w) in w0.iter().enumerate() {
+        assert_eq!(c.consequents(j), w);
     }
     assert_eq!(c.diagnostics().s, [0.0; 6]);
 }

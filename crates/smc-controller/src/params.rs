@@ -2,9 +2,10 @@
 //! bounded, with defaults; its vector, table and TOML forms are those of
 //! [`auv_core::ParamVector`] (and [`auv_core::ParamToml`]).
 //!
-//! Per DOF j ∈ {x, y, z, phi, theta, psi} there are six parameters (controllers spec §1.8):
-//! the sliding-surface slope c_j (eq. 9), the four constants A_j, H_j, K_j, B_j that build the
-//! super-twisting gains (eqs. 17–18), and the RBF learning rate γ_j (the paper leaves it
+//! Per DOF j ∈ {x, y, z, phi, theta, psi} there are six parameters
+//! (`docs/controllers.md#the-tunable-vector`): the sliding-surface slope c_j (paper eq. (9)),
+//! the four constants A_j, H_j, K_j, B_j that build the super-twisting gains
+//! (paper eqs. (17)–(18)), and the RBF learning rate γ_j (the paper leaves it
 //! unspecified). The vector is DOF-major: [c_x, a_x, h_x, k_x, b_x, gamma_x, c_y, …].
 
 use crate::AnsError;
@@ -21,7 +22,7 @@ pub const PARAM_STEMS: [&str; PER_DOF] = ["c", "a", "h", "k", "b", "gamma"];
 
 pub use auv_core::{Encoding, ParamBound};
 
-/// Bounds of [c, A, H, K, B, γ] (controllers spec §1.8).
+/// Bounds of [c, A, H, K, B, γ] (`docs/controllers.md#the-tunable-vector`).
 pub const BOUNDS: [ParamBound; PER_DOF] = [
     ParamBound {
         lower: 0.2,
@@ -58,17 +59,17 @@ pub const BOUNDS: [ParamBound; PER_DOF] = [
 /// One DOF's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DofParams {
-    /// Sliding-surface slope c_j (1/s), eq. (9).
+    /// Sliding-surface slope c_j (1/s), paper eq. (9).
     pub c: f64,
-    /// A_j of eq. (17) (margin).
+    /// A_j of paper eq. (17) (margin).
     pub a: f64,
-    /// H_j of eqs. (17)–(18).
+    /// H_j of paper eqs. (17)–(18).
     pub h: f64,
-    /// K_j of eq. (17) (bound on the perturbation's rate).
+    /// K_j of paper eq. (17) (bound on the perturbation's rate).
     pub k: f64,
-    /// B_j of eqs. (17)–(18).
+    /// B_j of paper eqs. (17)–(18).
     pub b: f64,
-    /// RBF learning rate γ_j (controllers spec §1.4).
+    /// RBF learning rate γ_j (`docs/controllers.md#weight-adaptation`).
     pub gamma: f64,
 }
 

@@ -9,7 +9,7 @@ use std::borrow::Cow;
 /// Every setting of [`crate::mpc::QpsoMpc`] (and of [`crate::mpc::LinearMpc`], which solves
 /// the same horizon problem by SQP/QP and ignores the QPSO-only keys).
 ///
-/// Symbols of controllers spec §3.2: `horizon` = N_p, `control_horizon` = N_c,
+/// Symbols (`docs/baselines.md#1-qpso-mpc-what-it-is`): `horizon` = N_p, `control_horizon` = N_c,
 /// `sample_time` = T_s, `particles` = P, `iterations` = K. The cost over the horizon is
 ///
 /// ```text
@@ -19,7 +19,7 @@ use std::borrow::Cow;
 ///
 /// with ω_k = 1 for k < N_p and ω_{N_p} = `w_terminal`, e_S = (`e_scale_pos` ×3,
 /// `e_scale_att` ×3), v_S = (`v_scale_lin` ×3, `v_scale_ang` ×3), δ_S = `delta_scale`.
-/// Defaults, and why: `docs/baselines-mpc.md`.
+/// Defaults, and why: `docs/baselines.md#3-defaults-and-the-choices-behind-them`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct QpsoMpcParams {
     /// Prediction horizon N_p (control intervals of `sample_time`), ≥ 1.
@@ -42,7 +42,7 @@ pub struct QpsoMpcParams {
     pub w_u: f64,
     /// Weight w_Δ of the input increments (normalised by δ_S τ_max).
     pub w_delta: f64,
-    /// Multiplier ω_{N_p} of the last stage's tracking terms (1 = the spec's cost).
+    /// Multiplier ω_{N_p} of the last stage's tracking terms (1: no terminal weight).
     pub w_terminal: f64,
     /// Position-error scale e_S (m).
     pub e_scale_pos: f64,
