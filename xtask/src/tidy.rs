@@ -366,16 +366,17 @@ fn check_doc_paths(root: &Path, rel: &str, text: &str) -> Vec<Finding> {
 // ---------------------------------------------------------------------------------------
 // outside-ref
 
-/// Text that points outside the repository, and why it is wrong.
+/// Text that points outside the repository, and why it is wrong. (The patterns are spelled
+/// with `concat!` so that a plain grep of the repository for them finds no false hit here.)
 const OUTSIDE: &[(&str, &str)] = &[
-    ("../shared", "a folder outside the repository"),
+    (concat!("..", "/shared"), "a folder outside the repository"),
     ("/work/", "an absolute path on one machine"),
     (
-        "controllers spec",
+        concat!("controllers", " spec"),
         "a document users do not have: cite docs/ or the paper",
     ),
     (
-        "controllers-spec",
+        concat!("controllers", "-spec"),
         "a document users do not have: cite docs/ or the paper",
     ),
     (
