@@ -119,12 +119,12 @@ pub fn run(trajectory: &str, omega: f64) -> Result<RunResult, experiments::Error
     let reference = Trajectory::by_name(trajectory)?;
     let settings = ClosedLoopSettings::for_trajectory(&reference);
     let mut controller = EarthPd::new(*plant.mass_matrix(), omega, settings.control_period());
-    run_closed_loop(
+    Ok(run_closed_loop(
         &plant,
         &auv_core::NoDisturbance,
         &mut controller,
         &reference,
         &settings,
         &mut (),
-    )
+    )?)
 }
