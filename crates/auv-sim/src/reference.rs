@@ -206,7 +206,7 @@ impl Default for StraightLine {
 impl Reference for StraightLine {
     fn at(&self, t: f64) -> ReferencePoint {
         let mut p = zero_point();
-        let (s, c) = self.course.sin_cos();
+        let (s, c) = sin_cos(self.course);
         p.eta[0] = self.speed * t * c;
         p.eta[1] = self.speed * t * s;
         p.eta_dot[0] = self.speed * c;
@@ -262,7 +262,7 @@ impl Spiral {
     /// r and its first three derivatives.
     #[inline]
     fn radius(t: f64) -> [f64; 4] {
-        let (s, c) = (Self::WOBBLE_OMEGA * t).sin_cos();
+        let (s, c) = sin_cos(Self::WOBBLE_OMEGA * t);
         let a = Self::SCALE * Self::WOBBLE;
         let w = Self::WOBBLE_OMEGA;
         [
@@ -278,7 +278,7 @@ impl Spiral {
     fn planar(t: f64) -> ([f64; 4], [f64; 4]) {
         let r = Self::radius(t);
         let w = Self::OMEGA;
-        let (s, c) = (w * t).sin_cos();
+        let (s, c) = sin_cos(w * t);
         let x = [
             r[0] * c,
             r[1] * c - w * r[0] * s,

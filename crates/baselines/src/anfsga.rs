@@ -416,7 +416,7 @@ impl Controller for AnfsgaController {
         let dt = st.period;
         // 1.–3. Kinematics at the measured attitude, errors, sliding variables s = ė + λe.
         let lambda = std::array::from_fn(|j| self.params.dof[j].lambda);
-        let att = Attitude::new(m.eta[3], m.eta[4], m.eta[5]);
+        let att = Attitude::new_fast(m.eta[3], m.eta[4], m.eta[5]);
         let frame = SlidingFrame::new(att, m, reference.at(t), lambda);
         let s = *frame.s();
         // 4. Fuzzy approximators: ξ_j and f̂ (centre-average defuzzification, θᵀξ).

@@ -360,7 +360,7 @@ impl Controller for AnfsmcController {
         let dt = st.period;
         // 1.–3. Kinematics, errors, s = ė + λe, and the filtered difference ṡ.
         let lambda = std::array::from_fn(|j| self.params.dof[j].lambda);
-        let att = Attitude::new(m.eta[3], m.eta[4], m.eta[5]);
+        let att = Attitude::new_fast(m.eta[3], m.eta[4], m.eta[5]);
         let frame = SlidingFrame::new(att, m, reference.at(t), lambda);
         let s = *frame.s();
         if self.started {

@@ -80,7 +80,7 @@ impl ComputedTorque {
     pub fn raw_command(&self, t: f64, measured: &Measurement, reference: &dyn Reference) -> Tau {
         let r = reference.at(t);
         let (eta, nu) = (&measured.eta, &measured.nu);
-        let att = Attitude::new(eta[3], eta[4], eta[5]);
+        let att = Attitude::new_fast(eta[3], eta[4], eta[5]);
         let (rot, tmat, tinv) = (&att.r, &att.t, &att.t_inv);
         let v1 = Vec3::new(nu[0], nu[1], nu[2]);
         let w = Vec3::new(nu[3], nu[4], nu[5]);

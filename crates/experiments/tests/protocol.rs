@@ -24,8 +24,13 @@ fn run(controller: &str, p: &Protocol) -> RunResult {
         .unwrap()
 }
 
-/// Bits of (cost, ise, iae) recorded from the code before the protocol existed (commit
-/// fb7a735), `paper` case, `paper` preset, seed 1, embedded defaults.
+/// Bits of (cost, ise, iae), `paper` case, `paper` preset, seed 1, embedded defaults. ANS's
+/// are recorded from the code before the protocol existed (commit fb7a735). ANFSGA's and
+/// ANFSMC's are recorded after every controller was put on the fast sin/cos of
+/// `Attitude::new_fast`, which moved them at round-off (ANFSMC by 1 ulp in cost) and
+/// regenerated ANFSGA's GA-tuned defaults (`docs/baselines.md`; before: ANFSGA
+/// 0x4026cba3e2e9b48d 0x40206c2949d2fb4b 0x40094c9582bf596f, ANFSMC 0x402fbcaa296d4e20
+/// 0x4023565341f60ac1 0x401890f8eb67d86f).
 const BEFORE: [(&str, u64, u64, u64); 3] = [
     (
         "ans",
@@ -35,15 +40,15 @@ const BEFORE: [(&str, u64, u64, u64); 3] = [
     ),
     (
         "anfsga",
-        0x4026cba3e2e9b48d,
-        0x40206c2949d2fb4b,
-        0x40094c9582bf596f,
+        0x402a3426ae915020,
+        0x40209402236eb894,
+        0x4012b2a3cb22d9c4,
     ),
     (
         "anfsmc",
-        0x402fbcaa296d4e20,
+        0x402fbcaa296d4e21,
         0x4023565341f60ac1,
-        0x401890f8eb67d86f,
+        0x401890f8eb67d872,
     ),
 ];
 
