@@ -1,80 +1,53 @@
-//! A controller of one's own on auvlab's REMUS model: an earth-frame PD law with
-//! acceleration feedforward, written against the public traits only.
+//! A controller of one's own on auvlab's REMUS model, written against the public traits only:
+//! a PD law in the earth frame, made linear by the nominal model it is given.
 //!
-//! The law: with e = η_d − η (angles wrapped) and ė = η̇_d − J(η)ν,
+//! With e = η_d − η (angles wrapped), ė = η̇_d − J(η)ν and a desired earth-frame acceleration
 //!
 //! ```text
-//! a = η̈_d + K_d ė + K_p e,    τ = M₀ [Rᵀ a₁..₃ ; T⁻¹ a₄..₆]
+//! a = η̈_d + K_d ė + K_p e,   ν̇_d = J(η)⁻¹ (a − J̇(η, ν) ν),   τ = M₀ ν̇_d − f₀(ν, η)
 //! ```
 //!
-//! (R the body-to-earth rotation, T the Euler-rate matrix, M₀ the nominal mass matrix), so
-//! each degree of freedom sees a critically damped PD of bandwidth ω. Unlike a computed
-//! torque it does not cancel Coriolis, damping or restoring forces: the feedback absorbs
-//! them. τ is saturated direction-preservingly at the vehicle's force limits.
+//! where M₀ is the nominal mass matrix and f₀ = −C(ν)ν − D(ν)ν − g(η) the nominal free forces,
+//! both from any [`NominalModel`] (REMUS here; a user's own vehicle model works the same way).
+//! On the nominal plant every degree of freedom then sees a critically damped PD of bandwidth
+//! ω; the mismatch of a real plant is left to the feedback. τ is clipped axis by axis at the
+//! vehicle's force limits (a direction-preserving saturation would let the 10-N·m roll limit
+//! shrink every other axis with it).
 
 use auv_core::{
-    ControlInput, ControlOutput, Controller, Mat3, Mat6, Measurement, Reference, Tau, Vec3,
-    saturate_direction, tracking_error,
+    Attitude, ControlInput, ControlOutput, Controller, Measurement, NominalModel, Reference, Tau,
+    TauLimits, tracking_error,
 };
-use auv_dynamics::Remus;
-use experiments::{ClosedLoopSettings, RunResult, Trajectory, run_closed_loop};
+use disturbances::Preset;
+use experiments::{Case, RunResult};
 
-/// Per-axis limits of τ = [X, Y, Z, K, M, N] (N, N·m) this example allows its controller.
-pub const TAU_MAX: [f64; 6] = [300.0, 8000.0, 1000.0, 10.0, 200.0, 200.0];
-
-/// The earth-frame PD controller of the module docs.
+/// The nominal-model PD controller of the module docs, generic over the vehicle model.
 #[derive(Debug, Clone)]
-pub struct EarthPd {
-    mass: Mat6,
+pub struct NominalPd<M: NominalModel> {
+    model: M,
     kp: f64,
     kd: f64,
     period: f64,
-    tau_max: Tau,
+    tau_max: TauLimits,
 }
 
-impl EarthPd {
-    /// A controller with nominal mass matrix `mass`, bandwidth `omega` (rad/s) and control
-    /// period `period` (s).
-    pub fn new(mass: Mat6, omega: f64, period: f64) -> Self {
+impl<M: NominalModel> NominalPd<M> {
+    /// A controller on the nominal `model` with bandwidth `omega` (rad/s), control period
+    /// `period` (s) and per-axis force limits `tau_max`.
+    pub fn new(model: M, omega: f64, period: f64, tau_max: TauLimits) -> Self {
         Self {
-            mass,
+            model,
             kp: omega * omega,
             kd: 2.0 * omega,
             period,
-            tau_max: Tau::from_column_slice(&TAU_MAX),
+            tau_max,
         }
     }
 }
 
-/// R(Θ) (body to earth) and T(Θ) (body rates to Euler rates) and T⁻¹ at η's attitude.
-fn kinematics(eta: &auv_core::Eta) -> (Mat3, Mat3, Mat3) {
-    let (sf, cf) = eta[3].sin_cos();
-    let (st, ct) = eta[4].sin_cos();
-    let (sp, cp) = eta[5].sin_cos();
-    #[rustfmt::skip]
-    let r = Mat3::new(
-        cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,
-        sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,
-        -st, ct * sf, ct * cf,
-    );
-    #[rustfmt::skip]
-    let t = Mat3::new(
-        1.0, sf * st / ct, cf * st / ct,
-        0.0, cf, -sf,
-        0.0, sf / ct, cf / ct,
-    );
-    #[rustfmt::skip]
-    let t_inv = Mat3::new(
-        1.0, 0.0, -st,
-        0.0, cf, ct * sf,
-        0.0, -sf, ct * cf,
-    );
-    (r, t, t_inv)
-}
-
-impl Controller for EarthPd {
+impl<M: NominalModel> Controller for NominalPd<M> {
     fn name(&self) -> &str {
-        "earth-pd"
+        "nominal-pd"
     }
 
     fn period(&self) -> f64 {
@@ -91,40 +64,36 @@ impl Controller for EarthPd {
     ) -> ControlOutput {
         let d = reference.at(t);
         let (eta, nu) = (&measured.eta, &measured.nu);
-        let (r, tm, t_inv) = kinematics(eta);
-        let pos_rate = r * Vec3::new(nu[0], nu[1], nu[2]);
-        let ang_rate = tm * Vec3::new(nu[3], nu[4], nu[5]);
+        let att = Attitude::new(eta[3], eta[4], eta[5]);
+        let rates = att.earth_rates(nu);
         let e = tracking_error(&d.eta, eta);
-        let mut a = Tau::zeros();
-        for i in 0..3 {
-            a[i] = d.eta_ddot[i] + self.kd * (d.eta_dot[i] - pos_rate[i]) + self.kp * e[i];
-            let j = 3 + i;
-            a[j] = d.eta_ddot[j] + self.kd * (d.eta_dot[j] - ang_rate[i]) + self.kp * e[j];
-        }
-        let lin = r.transpose() * Vec3::new(a[0], a[1], a[2]);
-        let ang = t_inv * Vec3::new(a[3], a[4], a[5]);
-        let raw = self.mass * Tau::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
-        let (tau, rho) = saturate_direction(&raw, &self.tau_max);
+        let a = d.eta_ddot + (d.eta_dot - rates.eta_dot) * self.kd + e * self.kp;
+        let nu_dot = att.j_inv(&(a - att.j_dot_nu(&rates.v, &rates.w, &rates.ang)));
+        let raw: Tau =
+            self.model.mass_matrix() * nu_dot - self.model.free_forces(nu, &att.gravity_body());
+        let limits = self.tau_max.as_tau();
+        let tau = raw.zip_map(limits, |f, m| f.clamp(-m, m));
         ControlOutput {
             input: ControlInput::Generalized(tau),
-            saturated: rho > 1.0,
+            saturated: tau != raw,
         }
     }
 }
 
-/// Runs [`EarthPd`] with bandwidth `omega` on the named trajectory (`paper`, `straight`,
-/// `spiral`) on Prestero's REMUS 100, undisturbed, with the trajectory's default settings.
-pub fn run(trajectory: &str, omega: f64) -> Result<RunResult, experiments::Error> {
-    let plant = Remus::prestero();
-    let reference = Trajectory::by_name(trajectory)?;
-    let settings = ClosedLoopSettings::for_trajectory(&reference);
-    let mut controller = EarthPd::new(*plant.mass_matrix(), omega, settings.control_period());
-    Ok(run_closed_loop(
-        &plant,
-        &auv_core::NoDisturbance,
-        &mut controller,
-        &reference,
-        &settings,
-        &mut (),
-    )?)
+/// Runs [`NominalPd`] with bandwidth `omega` on the named trajectory (`paper`, `straight`,
+/// `spiral`) on Prestero's REMUS 100 with the trajectory's default settings and the vehicle's
+/// default force limits. Undisturbed without `disturbances`; with `(preset, seed)` the plant
+/// gets that preset's current, waves and parametric error while the controller keeps the
+/// nominal model (auvlab's [`Case`] draws the realisation, as for its own controllers).
+pub fn run(
+    trajectory: &str,
+    omega: f64,
+    disturbances: Option<(Preset, u64)>,
+) -> Result<RunResult, experiments::Error> {
+    let (preset, seed) = disturbances.map_or((None, 0), |(p, s)| (Some(p), s));
+    let case = Case::standard(trajectory, preset, seed)?;
+    let limits = TauLimits::new(case.tau_max)?;
+    let period = case.settings.control_period();
+    let mut controller = NominalPd::new(&case.nominal, omega, period, limits);
+    case.run(&mut controller, &mut ())
 }
