@@ -177,7 +177,8 @@ fn disturbed_runs_stay_bounded() {
             .unwrap(),
         )
     };
-    let cases: [(&str, &dyn Fn(f64) -> Box<dyn Controller>, f64); 3] = [
+    type Make<'a> = &'a dyn Fn(f64) -> Box<dyn Controller>;
+    let cases: [(&str, Make, f64); 3] = [
         ("anfsga", &ga, STEP),
         ("anfsga", &ga, STEP / 2.0),
         ("anfsmc", &mc, STEP),

@@ -13,10 +13,10 @@
 //! through the optimiser's kernels); both must give the file's bits. If a move is intended,
 //! regenerate with `cargo xtask bless` in a commit of its own with the before/after figures.
 
+use auvlab_golden::{FNV1A_START, Line, fnv1a};
 use disturbances::Preset;
 use experiments::{Case, Protocol, TraceRecorder};
-use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The seed of the traces' disturbance realisation (and of QPSO-MPC's swarm).
 const TRACE_SEED: u64 = 7;
@@ -95,17 +95,6 @@ fn tuned_defaults() -> Vec<Line> {
     out
 }
 
-/// FNV-1a (64-bit) over the bits of `values`, continuing from `h`.
-fn fnv1a(mut h: u64, values: impl IntoIterator<Item = f64>) -> u64 {
-    for v in values {
-        for b in v.to_bits().to_le_bytes() {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-    h
-}
-
 fn traces() -> Vec<Line> {
     let mut out = Vec::new();
     for (controller, duration) in TRACED {
@@ -137,7 +126,7 @@ fn traces() -> Vec<Line> {
                 }
             }
         }
-        let h = trace.rows.iter().fold(0xcbf2_9ce4_8422_2325, |h, row| {
+        let h = trace.rows.iter().fold(FNV1A_START, |h, row| {
             let values = row
                 .state
                 .eta
@@ -178,141 +167,14 @@ fn closed_loop_traces_match_the_golden_file_on_both_code_paths() {
     check_both_paths(&golden_dir().join("traces.txt"), &header, traces);
 }
 
-// ---- golden-file support (the same format as crates/metaheuristics/tests/golden.rs) ----
-
-/// One pinned value: a key, its exact bits in hex and a readable decimal.
-struct Line {
-    key: String,
-    bits: u64,
-    shown: String,
-}
-
-impl Line {
-    fn float(key: String, v: f64) -> Self {
-        Self {
-            key,
-            bits: v.to_bits(),
-            shown: format!("{v:?}"),
-        }
-    }
-
-    fn int(key: String, v: u64) -> Self {
-        Self {
-            key,
-            bits: v,
-            shown: v.to_string(),
-        }
-    }
-}
-
 fn golden_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
-fn render(header: &str, lines: &[Line]) -> String {
-    let mut s = String::new();
-    // The header's words wrapped at 90 columns.
-    let mut line = String::from("#");
-    for w in header.split_whitespace() {
-        if line.len() + 1 + w.len() > 90 {
-            let _ = writeln!(s, "{line}");
-            line = String::from("#");
-        }
-        line.push(' ');
-        line.push_str(w);
-    }
-    let _ = writeln!(s, "{line}");
-    for l in lines {
-        let _ = writeln!(s, "{} {:016x} {}", l.key, l.bits, l.shown);
-    }
-    s
-}
-
-/// `(key, bits, decimal)` of every non-comment line.
-fn parse(text: &str) -> Vec<(String, u64, String)> {
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .map(|l| {
-            let mut it = l.splitn(3, ' ');
-            let key = it.next().unwrap_or_default().to_string();
-            let bits = u64::from_str_radix(it.next().unwrap_or_default(), 16)
-                .unwrap_or_else(|e| panic!("golden line {l:?}: {e}"));
-            (key, bits, it.next().unwrap_or_default().to_string())
-        })
-        .collect()
-}
-
-/// The differences between the golden file and `now`, one line each (empty: identical).
-fn differences(golden: &str, now: &[Line]) -> Vec<String> {
-    let old = parse(golden);
-    let mut d = Vec::new();
-    if old.len() != now.len() {
-        d.push(format!(
-            "the file has {} values, this run {}",
-            old.len(),
-            now.len()
-        ));
-    }
-    for ((key, bits, shown), l) in old.iter().zip(now) {
-        if *key != l.key {
-            d.push(format!("key {key:?} in the file, {:?} now", l.key));
-        } else if *bits != l.bits {
-            d.push(format!(
-                "{key}: golden {shown} ({bits:016x}), now {} ({:016x})",
-                l.shown, l.bits
-            ));
-        }
-    }
-    d
-}
-
-/// Restores the dispatch when dropped (also when a comparison panics).
-struct PortableGuard;
-
-impl Drop for PortableGuard {
-    fn drop(&mut self) {
-        metaheuristics::simd::force_portable(false);
-    }
-}
-
-/// Compares `compute()` with the golden file at `path` on the dispatched code path and on
-/// the forced portable one; with `AUVLAB_BLESS=1` rewrites the file instead (and still
-/// requires the two paths to agree).
-fn check_both_paths(path: &std::path::Path, header: &str, compute: impl Fn() -> Vec<Line>) {
-    let dispatched = compute();
-    let portable = {
-        let _guard = PortableGuard;
-        metaheuristics::simd::force_portable(true);
-        compute()
-    };
+/// [`auvlab_golden::check_both_paths`] with the optimisers' portable switch.
+fn check_both_paths(path: &Path, header: &str, compute: impl Fn() -> Vec<Line>) {
     if !metaheuristics::simd::cpu_has_avx2() {
         eprintln!("note: this CPU has no AVX2: both passes ran the portable code");
     }
-    let bless = std::env::var_os("AUVLAB_BLESS").is_some_and(|v| v == "1");
-    if bless {
-        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-        std::fs::write(path, render(header, &dispatched)).unwrap();
-        eprintln!("blessed {}", path.display());
-    }
-    let golden = std::fs::read_to_string(path).unwrap_or_else(|e| {
-        panic!(
-            "cannot read {}: {e}; generate it with `cargo xtask bless`",
-            path.display()
-        )
-    });
-    for (label, lines) in [
-        ("dispatched (AVX2 where available)", &dispatched),
-        ("portable", &portable),
-    ] {
-        let d = differences(&golden, lines);
-        assert!(
-            d.is_empty(),
-            "{} values of {} moved on the {label} code path:\n  {}\nIf the change is intended, \
-             regenerate the golden files with `cargo xtask bless` in a commit of its own that \
-             gives the before/after figures.",
-            d.len(),
-            path.display(),
-            d.iter().take(30).cloned().collect::<Vec<_>>().join("\n  ")
-        );
-    }
+    auvlab_golden::check_both_paths(path, header, compute, metaheuristics::simd::force_portable);
 }

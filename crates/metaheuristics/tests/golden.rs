@@ -9,11 +9,11 @@
 //! moves any value fails here; if the move is intended, regenerate the file with
 //! `cargo xtask bless` in a commit of its own that gives the before/after figures.
 
+use auvlab_golden::{FNV1A_START, Line, fnv1a};
 use metaheuristics::benchmarks::Benchmark;
 use metaheuristics::study::{Algorithm, AlgorithmConfig};
 use metaheuristics::{Budget, Evaluation, Goa, Gwo, Pso};
-use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Dimension: odd, so GOA's coordinate pairs end in a 1-D block and the benchmark kernels
 /// have a partial lane block.
@@ -33,18 +33,6 @@ fn configurations() -> Vec<(String, AlgorithmConfig)> {
     v.push(("pso-mealpy".into(), AlgorithmConfig::Pso(Pso::mealpy())));
     v.push(("goa-mealpy".into(), AlgorithmConfig::Goa(Goa::mealpy())));
     v
-}
-
-/// FNV-1a (64-bit) over the bits of `values`, in order.
-fn fnv1a(values: &[f64]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for v in values {
-        for b in v.to_bits().to_le_bytes() {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-    h
 }
 
 /// Every run's pinned values as golden-file lines (`key bits decimal`).
@@ -70,7 +58,7 @@ fn compute() -> Vec<Line> {
                 }
                 out.push(Line::int(
                     format!("{key}/history_fnv1a_len{}", r.history.len()),
-                    fnv1a(&r.history),
+                    fnv1a(FNV1A_START, r.history.iter().copied()),
                 ));
                 out.push(Line::int(format!("{key}/evaluations"), r.evaluations));
             }
@@ -91,141 +79,14 @@ fn optimiser_runs_match_the_golden_file_on_both_code_paths() {
     check_both_paths(&path, &header, compute);
 }
 
-// ---- golden-file support (the same format in crates/experiments/tests/golden.rs) ----
-
-/// One pinned value: a key, its exact bits in hex and a readable decimal.
-struct Line {
-    key: String,
-    bits: u64,
-    shown: String,
-}
-
-impl Line {
-    fn float(key: String, v: f64) -> Self {
-        Self {
-            key,
-            bits: v.to_bits(),
-            shown: format!("{v:?}"),
-        }
-    }
-
-    fn int(key: String, v: u64) -> Self {
-        Self {
-            key,
-            bits: v,
-            shown: v.to_string(),
-        }
-    }
-}
-
 fn golden_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
-fn render(header: &str, lines: &[Line]) -> String {
-    let mut s = String::new();
-    // The header's words wrapped at 90 columns.
-    let mut line = String::from("#");
-    for w in header.split_whitespace() {
-        if line.len() + 1 + w.len() > 90 {
-            let _ = writeln!(s, "{line}");
-            line = String::from("#");
-        }
-        line.push(' ');
-        line.push_str(w);
-    }
-    let _ = writeln!(s, "{line}");
-    for l in lines {
-        let _ = writeln!(s, "{} {:016x} {}", l.key, l.bits, l.shown);
-    }
-    s
-}
-
-/// `(key, bits, decimal)` of every non-comment line.
-fn parse(text: &str) -> Vec<(String, u64, String)> {
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .map(|l| {
-            let mut it = l.splitn(3, ' ');
-            let key = it.next().unwrap_or_default().to_string();
-            let bits = u64::from_str_radix(it.next().unwrap_or_default(), 16)
-                .unwrap_or_else(|e| panic!("golden line {l:?}: {e}"));
-            (key, bits, it.next().unwrap_or_default().to_string())
-        })
-        .collect()
-}
-
-/// The differences between the golden file and `now`, one line each (empty: identical).
-fn differences(golden: &str, now: &[Line]) -> Vec<String> {
-    let old = parse(golden);
-    let mut d = Vec::new();
-    if old.len() != now.len() {
-        d.push(format!(
-            "the file has {} values, this run {}",
-            old.len(),
-            now.len()
-        ));
-    }
-    for ((key, bits, shown), l) in old.iter().zip(now) {
-        if *key != l.key {
-            d.push(format!("key {key:?} in the file, {:?} now", l.key));
-        } else if *bits != l.bits {
-            d.push(format!(
-                "{key}: golden {shown} ({bits:016x}), now {} ({:016x})",
-                l.shown, l.bits
-            ));
-        }
-    }
-    d
-}
-
-/// Restores the dispatch when dropped (also when a comparison panics).
-struct PortableGuard;
-
-impl Drop for PortableGuard {
-    fn drop(&mut self) {
-        metaheuristics::simd::force_portable(false);
-    }
-}
-
-/// Compares `compute()` with the golden file at `path` on the dispatched code path and on
-/// the forced portable one; with `AUVLAB_BLESS=1` rewrites the file instead (and still
-/// requires the two paths to agree).
-fn check_both_paths(path: &std::path::Path, header: &str, compute: impl Fn() -> Vec<Line>) {
-    let dispatched = compute();
-    let portable = {
-        let _guard = PortableGuard;
-        metaheuristics::simd::force_portable(true);
-        compute()
-    };
+/// [`auvlab_golden::check_both_paths`] with the optimisers' portable switch.
+fn check_both_paths(path: &Path, header: &str, compute: impl Fn() -> Vec<Line>) {
     if !metaheuristics::simd::cpu_has_avx2() {
         eprintln!("note: this CPU has no AVX2: both passes ran the portable code");
     }
-    let bless = std::env::var_os("AUVLAB_BLESS").is_some_and(|v| v == "1");
-    if bless {
-        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-        std::fs::write(path, render(header, &dispatched)).unwrap();
-        eprintln!("blessed {}", path.display());
-    }
-    let golden = std::fs::read_to_string(path).unwrap_or_else(|e| {
-        panic!(
-            "cannot read {}: {e}; generate it with `cargo xtask bless`",
-            path.display()
-        )
-    });
-    for (label, lines) in [
-        ("dispatched (AVX2 where available)", &dispatched),
-        ("portable", &portable),
-    ] {
-        let d = differences(&golden, lines);
-        assert!(
-            d.is_empty(),
-            "{} values of {} moved on the {label} code path:\n  {}\nIf the change is intended, \
-             regenerate the golden files with `cargo xtask bless` in a commit of its own that \
-             gives the before/after figures.",
-            d.len(),
-            path.display(),
-            d.iter().take(30).cloned().collect::<Vec<_>>().join("\n  ")
-        );
-    }
+    auvlab_golden::check_both_paths(path, header, compute, metaheuristics::simd::force_portable);
 }
