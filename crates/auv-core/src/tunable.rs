@@ -162,9 +162,10 @@ pub enum ParamError {
         /// The type it has.
         got: &'static str,
     },
-    /// Text that is not a table of the expected format (the parser's message).
-    #[error("{0}")]
-    Syntax(String),
+    /// Text that is not a TOML table (the parser's error, with its line and column).
+    #[cfg(feature = "toml")]
+    #[error(transparent)]
+    Syntax(toml::de::Error),
 }
 
 /// `{stem}_{dof}` for parameter `i` of a DOF-major vector with `stems.len()` parameters per
@@ -431,7 +432,7 @@ impl<P: ParamVector> ParamToml for P {}
 
 #[cfg(feature = "toml")]
 fn parse_toml(text: &str) -> Result<toml::Table, ParamError> {
-    toml::from_str(text).map_err(|e| ParamError::Syntax(e.to_string()))
+    toml::from_str(text).map_err(ParamError::Syntax)
 }
 
 #[cfg(feature = "toml")]

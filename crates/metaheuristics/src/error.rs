@@ -78,9 +78,54 @@ pub enum Error {
     /// A study setting is out of range.
     #[error("study: {0}")]
     Study(String),
-    /// The thread pool could not be built.
+    /// An algorithm's parameter object does not deserialise into its parameter struct
+    /// ([`crate::study::Algorithm::configure`]).
+    #[error("params for {algorithm}: {cause}")]
+    AlgorithmParams {
+        /// The algorithm's name.
+        algorithm: &'static str,
+        /// The deserialiser's error (an unknown field, a wrong type), shown in the message.
+        cause: Source,
+    },
+    /// The thread pool could not be built (rayon's error, shown in the message).
     #[error("thread pool: {0}")]
-    ThreadPool(String),
+    ThreadPool(Source),
+}
+
+/// A cause kept whole behind an [`Arc`](std::sync::Arc), so that [`Error`] stays `Clone` and
+/// `PartialEq` (two causes are equal when their messages are). The variant that holds one
+/// shows it in its message and does not return it from `source()` again (`docs/errors.md`).
+#[derive(Debug, Clone)]
+pub struct Source(std::sync::Arc<dyn std::error::Error + Send + Sync>);
+
+impl Source {
+    /// Wraps `e`.
+    pub fn new(e: impl std::error::Error + Send + Sync + 'static) -> Self {
+        Self(std::sync::Arc::new(e))
+    }
+
+    /// The wrapped error.
+    pub fn get(&self) -> &(dyn std::error::Error + Send + Sync + 'static) {
+        &*self.0
+    }
+}
+
+impl PartialEq for Source {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0) || self.0.to_string() == other.0.to_string()
+    }
+}
+
+impl std::fmt::Display for Source {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for Source {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.0.source()
+    }
 }
 
 /// Shorthand for `Result<T, metaheuristics::Error>`.

@@ -59,7 +59,7 @@ pub use crate::core::{
     Best, Context, Population, Solver, SolverState, argmin, clip_rows, midpoint_repair,
     sort_indices,
 };
-pub use crate::error::{Error, Result};
+pub use crate::error::{Error, Result, Source};
 pub use crate::executor::{
     BestSoFar, Budget, Checkpoint, Control, Executor, HistoryObserver, IterationRecord, Observer,
     OptResult, Run, Termination,

@@ -84,12 +84,14 @@ impl Algorithm {
     pub fn configure(self, params: Option<&serde_json::Value>) -> Result<AlgorithmConfig> {
         fn make<T: Default + serde::de::DeserializeOwned>(
             v: Option<&serde_json::Value>,
-            alg: &str,
+            algorithm: &'static str,
         ) -> Result<T> {
             match v {
                 None => Ok(T::default()),
-                Some(v) => serde_json::from_value(v.clone())
-                    .map_err(|e| Error::Study(format!("params for {alg}: {e}"))),
+                Some(v) => serde_json::from_value(v.clone()).map_err(|e| Error::AlgorithmParams {
+                    algorithm,
+                    cause: crate::error::Source::new(e),
+                }),
             }
         }
         let n = self.name();
@@ -324,7 +326,7 @@ pub fn run_study(
         Some(t) => rayon::ThreadPoolBuilder::new()
             .num_threads(t)
             .build()
-            .map_err(|e| Error::ThreadPool(e.to_string()))?
+            .map_err(|e| Error::ThreadPool(crate::error::Source::new(e)))?
             .install(work)?,
         None => work()?,
     };

@@ -429,10 +429,19 @@ fn bad_input_gives_clear_errors() {
             .to_string()
             .contains("shifted-rastrigin")
     );
+    // A misspelt field names the algorithm and keeps the deserialiser's error, typed.
+    let e = Algorithm::Gwo
+        .configure(Some(&serde_json::json!({"greedyy": true})))
+        .unwrap_err();
+    let metaheuristics::Error::AlgorithmParams { algorithm, cause } = &e else {
+        panic!("{e:?}")
+    };
+    assert_eq!(*algorithm, "gwo");
+    assert!(cause.get().is::<serde_json::Error>(), "{cause:?}");
+    assert!(e.to_string().contains("greedyy"), "{e}");
     assert!(
-        Algorithm::Gwo
-            .configure(Some(&serde_json::json!({"greedyy": true})))
-            .is_err()
+        std::error::Error::source(&e).is_none(),
+        "shown once, not also as the source"
     );
     let cfg = StudyConfig {
         pop: 5,
