@@ -1,57 +1,10 @@
 //! ANFSGA and ANFSMC on a nominal model other than REMUS, through `auv_core::NominalModel`.
 
-use auv_core::{
-    ControlInput, Controller, Eta, Mat6, Measurement, NominalModel, Nu, Reference, ReferencePoint,
-    Tau, Vec3,
-};
+use auv_core::{Eta, Measurement, NominalModel, Nu, Tau};
 use auv_dynamics::Remus;
+use auv_sim::testing::{Hold, Scaled, generalized_force as force};
 use baselines::anfsga::{AnfsgaController, AnfsgaParams, AnfsgaSettings};
 use baselines::anfsmc::{AnfsmcController, AnfsmcParams, AnfsmcSettings};
-
-/// REMUS with its mass matrix and every force doubled: the same accelerations, twice the
-/// force for each of them.
-#[derive(Debug, Clone)]
-struct Doubled {
-    m: Mat6,
-    m_inv: Mat6,
-    base: Remus,
-}
-
-impl NominalModel for Doubled {
-    fn mass_matrix(&self) -> &Mat6 {
-        &self.m
-    }
-    fn mass_matrix_inv(&self) -> &Mat6 {
-        &self.m_inv
-    }
-    fn free_forces(&self, nu: &Nu, gravity_body: &Vec3) -> Tau {
-        self.base.free_forces(nu, gravity_body) * 2.0
-    }
-}
-
-struct Hold(Eta);
-impl Reference for Hold {
-    fn at(&self, _t: f64) -> ReferencePoint {
-        ReferencePoint {
-            eta: self.0,
-            eta_dot: Eta::zeros(),
-            eta_ddot: Eta::zeros(),
-        }
-    }
-    fn duration(&self) -> f64 {
-        1.0
-    }
-    fn name(&self) -> &str {
-        "hold"
-    }
-}
-
-fn force(c: &mut dyn Controller, t: f64, m: &Measurement, r: &dyn Reference) -> Tau {
-    match c.control(t, m, r).input {
-        ControlInput::Generalized(tau) => tau,
-        ControlInput::Actuators(_) => panic!("generalised force expected"),
-    }
-}
 
 /// τ = M₀J⁻¹a (− the free forces, for ANFSMC): doubling the nominal mass and forces doubles
 /// every command bit for bit (a factor of 2 is exact in every product and sum), while the
@@ -59,11 +12,7 @@ fn force(c: &mut dyn Controller, t: f64, m: &Measurement, r: &dyn Reference) -> 
 #[test]
 fn the_command_scales_with_the_nominal_model() {
     let remus = Remus::prestero();
-    let doubled = Doubled {
-        m: remus.mass_matrix() * 2.0,
-        m_inv: remus.mass_matrix_inv() * 0.5,
-        base: remus.clone(),
-    };
+    let doubled = Scaled::new(remus.clone(), 2.0);
     let unlimited = Tau::repeat(f64::INFINITY);
     let ga = |n: &dyn NominalModel| {
         AnfsgaController::new(

@@ -14,8 +14,11 @@
 //! regenerate with `cargo xtask bless` in a commit of its own with the before/after figures.
 
 use auvlab_golden::{FNV1A_START, Line, fnv1a};
+mod common;
+
+use common::recorded_cases;
 use disturbances::Preset;
-use experiments::{Case, Protocol, TraceRecorder};
+use experiments::{Case, TraceRecorder};
 use std::path::{Path, PathBuf};
 
 /// The seed of the traces' disturbance realisation (and of QPSO-MPC's swarm).
@@ -30,46 +33,6 @@ const TRACED: [(&str, Option<f64>); 5] = [
 ];
 /// The sample times (s) whose η, ν, τ are pinned (those within the run).
 const SAMPLE_TIMES: [f64; 8] = [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 15.0, 20.0];
-
-/// The case recorded in a tuned-defaults file, one per seed (as `tests/tuned_defaults.rs`).
-fn recorded_cases(text: &str) -> Vec<(u64, Case)> {
-    let t: toml::Table = toml::from_str(text).unwrap();
-    let s = &t["settings"];
-    let preset: Option<Preset> = match s["disturbances"].as_str().unwrap() {
-        "none" => None,
-        p => Some(p.parse().unwrap()),
-    };
-    let seeds: Vec<u64> = match s.get("seeds") {
-        Some(v) => v
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|k| k.as_integer().unwrap() as u64)
-            .collect(),
-        None => vec![s["seed"].as_integer().unwrap() as u64],
-    };
-    let mut protocol = Protocol::default();
-    if let Some(v) = s.get("prefilter") {
-        protocol.prefilter = v.as_float().unwrap();
-    }
-    if let Some(v) = s.get("start") {
-        protocol.start = v.as_str().unwrap().parse().unwrap();
-    }
-    if let Some(v) = s.get("mp") {
-        protocol.mp = v.as_str().unwrap().parse().unwrap();
-    }
-    if let Some(v) = s.get("control_period") {
-        protocol.control_period = Some(v.as_float().unwrap());
-    }
-    let trajectory = s["trajectory"].as_str().unwrap();
-    seeds
-        .into_iter()
-        .map(|seed| {
-            let case = Case::standard_with(trajectory, preset, seed, &protocol).unwrap();
-            (seed, case)
-        })
-        .collect()
-}
 
 fn tuned_defaults() -> Vec<Line> {
     let mut out = Vec::new();

@@ -1,43 +1,10 @@
 //! The ANS controller on nominal models other than REMUS, through `auv_core::NominalModel`.
 
 use auv_core::kinematics::j_matrix;
-use auv_core::{
-    ControlInput, Controller, Eta, Mat6, Measurement, NominalModel, Nu, Reference, ReferencePoint,
-    Tau, Vec3,
-};
+use auv_core::{Eta, Mat6, Measurement, NominalModel, Nu, Tau, Vec3};
 use auv_dynamics::Remus;
+use auv_sim::testing::{Hold, Scaled, generalized_force as force};
 use smc_controller::{AnsController, AnsParams, AnsSettings};
-
-/// REMUS with its mass matrix and every force doubled: the same accelerations, twice the
-/// force for each of them.
-#[derive(Debug, Clone)]
-struct Doubled {
-    m: Mat6,
-    m_inv: Mat6,
-    base: Remus,
-}
-
-impl Doubled {
-    fn new(base: Remus) -> Self {
-        Self {
-            m: base.mass_matrix() * 2.0,
-            m_inv: base.mass_matrix_inv() * 0.5,
-            base,
-        }
-    }
-}
-
-impl NominalModel for Doubled {
-    fn mass_matrix(&self) -> &Mat6 {
-        &self.m
-    }
-    fn mass_matrix_inv(&self) -> &Mat6 {
-        &self.m_inv
-    }
-    fn free_forces(&self, nu: &Nu, gravity_body: &Vec3) -> Tau {
-        self.base.free_forces(nu, gravity_body) * 2.0
-    }
-}
 
 /// A fully actuated neutrally buoyant body with linear damping, M₀ν̇ = τ − dν: no REMUS.
 #[derive(Debug, Clone)]
@@ -59,37 +26,13 @@ impl NominalModel for PointMass {
     }
 }
 
-struct Hold(Eta);
-impl Reference for Hold {
-    fn at(&self, _t: f64) -> ReferencePoint {
-        ReferencePoint {
-            eta: self.0,
-            eta_dot: Eta::zeros(),
-            eta_ddot: Eta::zeros(),
-        }
-    }
-    fn duration(&self) -> f64 {
-        1.0
-    }
-    fn name(&self) -> &str {
-        "hold"
-    }
-}
-
-fn force(c: &mut AnsController, t: f64, m: &Measurement, r: &dyn Reference) -> Tau {
-    match c.control(t, m, r).input {
-        ControlInput::Generalized(tau) => tau,
-        ControlInput::Actuators(_) => panic!("generalised force expected"),
-    }
-}
-
 /// τ = M₀J⁻¹v: doubling the nominal mass doubles every command bit for bit (a factor of 2
 /// is exact in every product and sum), as long as the adaptive states agree — and they do,
 /// since they are driven by s, which does not depend on the model.
 #[test]
 fn the_command_scales_with_the_nominal_mass() {
     let remus = Remus::prestero();
-    let doubled = Doubled::new(remus.clone());
+    let doubled = Scaled::new(remus.clone(), 2.0);
     let settings = AnsSettings::new(0.01, Tau::repeat(f64::INFINITY));
     let mut a = AnsController::new(AnsParams::default(), settings.clone(), &remus).unwrap();
     let mut b = AnsController::new(AnsParams::default(), settings.clone(), &doubled).unwrap();
