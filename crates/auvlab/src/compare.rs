@@ -234,6 +234,13 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         "  share of J in the transient (t < 5 s): {}",
         transient.join(", ")
     );
+    say!(
+        "  {}",
+        saturated_runs(report.samples.iter().map(|s| {
+            let r = &s.record;
+            (r.controller.as_str(), r.seed, r.saturation_fraction)
+        }))
+    );
 
     let json = serde_json::to_string_pretty(&serde_json::json!({
         "provenance": crate::study::provenance(),
@@ -282,9 +289,46 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Runs saturated on more than this fraction of their control steps are named on the console:
+/// after the common first-second transient (1–5 % of the steps for every controller on the
+/// paper's case), that much saturation is chattering or a limit held for seconds, which the
+/// cost of paper eq. (58) barely shows.
+const SATURATION_FLAG: f64 = 0.2;
+
+/// The console line naming, per controller, the seeds whose run saturated on more than
+/// [`SATURATION_FLAG`] of its steps; `runs` are (controller, seed, saturated fraction).
+fn saturated_runs<'a>(runs: impl IntoIterator<Item = (&'a str, u64, f64)>) -> String {
+    let mut by: Vec<(&str, Vec<String>)> = Vec::new();
+    for (controller, seed, fraction) in runs {
+        if fraction > SATURATION_FLAG {
+            let seed = format!("{seed} ({:.0} %)", 100.0 * fraction);
+            match by.iter_mut().find(|(c, _)| *c == controller) {
+                Some((_, v)) => v.push(seed),
+                None => by.push((controller, vec![seed])),
+            }
+        }
+    }
+    let pct = 100.0 * SATURATION_FLAG;
+    if by.is_empty() {
+        return format!("no run saturated on more than {pct:.0} % of its steps");
+    }
+    let list: Vec<String> = by
+        .iter()
+        .map(|(c, seeds)| {
+            let s = if seeds.len() == 1 { "seed" } else { "seeds" };
+            format!("{c}: {s} {}", seeds.join(", "))
+        })
+        .collect();
+    format!(
+        "saturated on more than {pct:.0} % of the steps (chattering or a held limit, which eq. (58) \
+         barely shows):\n    {}",
+        list.join("; ")
+    )
+}
+
 #[cfg(test)]
 mod tests {
-    use super::parse_seeds;
+    use super::{parse_seeds, saturated_runs};
 
     #[test]
     fn seeds_parse_as_ranges_or_lists() {
@@ -292,5 +336,25 @@ mod tests {
         assert_eq!(parse_seeds("4, 9").unwrap(), [4, 9]);
         assert!(parse_seeds("3..=1").is_err());
         assert!(parse_seeds("a").is_err());
+    }
+
+    #[test]
+    fn saturated_runs_are_named_per_controller_and_seed() {
+        let line = saturated_runs([
+            ("ans", 1, 0.03),
+            ("anfsga", 1, 0.555),
+            ("anfsga", 2, 0.04),
+            ("anfsga", 3, 0.4565),
+            ("anfsmc", 7, 0.21),
+        ]);
+        assert!(
+            line.ends_with("anfsga: seeds 1 (56 %), 3 (46 %); anfsmc: seed 7 (21 %)"),
+            "{line}"
+        );
+        assert!(!line.contains("ans:"), "{line}");
+        assert_eq!(
+            saturated_runs([("ans", 1, 0.2), ("ctc", 2, 0.0)]),
+            "no run saturated on more than 20 % of its steps"
+        );
     }
 }
