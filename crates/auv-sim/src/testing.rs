@@ -115,6 +115,72 @@ pub fn assert_tracks(
     }
 }
 
+/// A nominal model scaled by `factor`: M₀, M₀⁻¹ and the free forces of `base` multiplied by
+/// `factor`, `1/factor` and `factor`, so the accelerations are `base`'s and every force is
+/// `factor` times as large. With `factor = 2` (exact in every product and sum) a controller
+/// that uses the model only through [`NominalModel`] must command exactly twice `base`'s
+/// force: the test of that use.
+///
+/// ```
+/// use auv_core::{NominalModel, Nu, Vec3};
+/// use auv_dynamics::Remus;
+/// use auv_sim::testing::Scaled;
+///
+/// let remus = Remus::prestero();
+/// let doubled = Scaled::new(&remus, 2.0);
+/// assert_eq!(*doubled.mass_matrix(), remus.mass_matrix() * 2.0);
+/// let nu = Nu::new(1.0, 0.1, 0.0, 0.0, 0.0, 0.1);
+/// let g = Vec3::new(0.0, 0.0, 1.0);
+/// assert_eq!(doubled.free_forces(&nu, &g), remus.free_forces(&nu, &g) * 2.0);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Scaled<N> {
+    base: N,
+    factor: f64,
+    m: Mat6,
+    m_inv: Mat6,
+}
+
+impl<N: NominalModel> Scaled<N> {
+    /// `base` with every force multiplied by `factor` (module docs).
+    pub fn new(base: N, factor: f64) -> Self {
+        Self {
+            m: base.mass_matrix() * factor,
+            m_inv: base.mass_matrix_inv() * (1.0 / factor),
+            factor,
+            base,
+        }
+    }
+}
+
+impl<N: NominalModel> NominalModel for Scaled<N> {
+    fn mass_matrix(&self) -> &Mat6 {
+        &self.m
+    }
+    fn mass_matrix_inv(&self) -> &Mat6 {
+        &self.m_inv
+    }
+    fn free_forces(&self, nu: &Nu, gravity_body: &Vec3) -> Tau {
+        self.base.free_forces(nu, gravity_body) * self.factor
+    }
+}
+
+/// The generalised force a controller commands at `t` for `measured` and `reference`.
+///
+/// # Panics
+/// When the controller commands actuators instead (test support).
+pub fn generalized_force(
+    controller: &mut dyn Controller,
+    t: f64,
+    measured: &Measurement,
+    reference: &dyn Reference,
+) -> Tau {
+    match controller.control(t, measured, reference).input {
+        ControlInput::Generalized(tau) => tau,
+        ControlInput::Actuators(_) => panic!("{}: generalised force expected", controller.name()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -196,71 +262,5 @@ mod tests {
             ..TrackingLimits::ACCEPTANCE
         };
         assert_tracks("force", &r, &trace, &Tau::repeat(1e-7), &loose);
-    }
-}
-
-/// A nominal model scaled by `factor`: M₀, M₀⁻¹ and the free forces of `base` multiplied by
-/// `factor`, `1/factor` and `factor`, so the accelerations are `base`'s and every force is
-/// `factor` times as large. With `factor = 2` (exact in every product and sum) a controller
-/// that uses the model only through [`NominalModel`] must command exactly twice `base`'s
-/// force: the test of that use.
-///
-/// ```
-/// use auv_core::{NominalModel, Nu, Vec3};
-/// use auv_dynamics::Remus;
-/// use auv_sim::testing::Scaled;
-///
-/// let remus = Remus::prestero();
-/// let doubled = Scaled::new(&remus, 2.0);
-/// assert_eq!(*doubled.mass_matrix(), remus.mass_matrix() * 2.0);
-/// let nu = Nu::new(1.0, 0.1, 0.0, 0.0, 0.0, 0.1);
-/// let g = Vec3::new(0.0, 0.0, 1.0);
-/// assert_eq!(doubled.free_forces(&nu, &g), remus.free_forces(&nu, &g) * 2.0);
-/// ```
-#[derive(Debug, Clone)]
-pub struct Scaled<N> {
-    base: N,
-    factor: f64,
-    m: Mat6,
-    m_inv: Mat6,
-}
-
-impl<N: NominalModel> Scaled<N> {
-    /// `base` with every force multiplied by `factor` (module docs).
-    pub fn new(base: N, factor: f64) -> Self {
-        Self {
-            m: base.mass_matrix() * factor,
-            m_inv: base.mass_matrix_inv() * (1.0 / factor),
-            factor,
-            base,
-        }
-    }
-}
-
-impl<N: NominalModel> NominalModel for Scaled<N> {
-    fn mass_matrix(&self) -> &Mat6 {
-        &self.m
-    }
-    fn mass_matrix_inv(&self) -> &Mat6 {
-        &self.m_inv
-    }
-    fn free_forces(&self, nu: &Nu, gravity_body: &Vec3) -> Tau {
-        self.base.free_forces(nu, gravity_body) * self.factor
-    }
-}
-
-/// The generalised force a controller commands at `t` for `measured` and `reference`.
-///
-/// # Panics
-/// When the controller commands actuators instead (test support).
-pub fn generalized_force(
-    controller: &mut dyn Controller,
-    t: f64,
-    measured: &Measurement,
-    reference: &dyn Reference,
-) -> Tau {
-    match controller.control(t, measured, reference).input {
-        ControlInput::Generalized(tau) => tau,
-        ControlInput::Actuators(_) => panic!("{}: generalised force expected", controller.name()),
     }
 }
