@@ -270,21 +270,30 @@ impl TraceRecorder {
         s.push_str(Self::HEADER);
         s.push('\n');
         for r in &self.rows {
-            s.push_str(&fmt((r.t * 1e9).round() / 1e9));
-            let values = r
-                .reference
-                .eta
-                .iter()
-                .chain(r.state.eta.iter())
-                .chain(r.state.nu.iter())
-                .chain(r.tau.iter());
-            for v in values {
-                s.push(',');
-                s.push_str(&fmt(*v));
-            }
-            s.push_str(if r.saturated { ",1\n" } else { ",0\n" });
+            r.write_csv(&mut s, &fmt);
         }
         s
+    }
+}
+
+impl TraceRow {
+    /// Appends this row as one line of [`TraceRecorder::HEADER`]'s CSV (t rounded to 1 ns,
+    /// numbers formatted by `fmt`, `saturated` as 0/1): the one row format, also for writers
+    /// that stream rows instead of recording them.
+    pub fn write_csv(&self, out: &mut String, fmt: impl Fn(f64) -> String) {
+        out.push_str(&fmt((self.t * 1e9).round() / 1e9));
+        let values = self
+            .reference
+            .eta
+            .iter()
+            .chain(self.state.eta.iter())
+            .chain(self.state.nu.iter())
+            .chain(self.tau.iter());
+        for v in values {
+            out.push(',');
+            out.push_str(&fmt(*v));
+        }
+        out.push_str(if self.saturated { ",1\n" } else { ",0\n" });
     }
 }
 

@@ -292,23 +292,6 @@ const TRACE_ROW_BYTES: f64 = 470.0;
 /// Runs longer than this many rows draw a progress bar.
 const BAR_ROWS: usize = 200_000;
 
-/// One row of trajectory.csv, exactly as [`TraceRecorder::to_csv`] writes it (tested).
-fn trace_row(out: &mut String, r: &TraceRow) {
-    out.push_str(&fmt_f64((r.t * 1e9).round() / 1e9));
-    let values = r
-        .reference
-        .eta
-        .iter()
-        .chain(r.state.eta.iter())
-        .chain(r.state.nu.iter())
-        .chain(r.tau.iter());
-    for v in values {
-        out.push(',');
-        out.push_str(&fmt_f64(*v));
-    }
-    out.push_str(if r.saturated { ",1\n" } else { ",0\n" });
-}
-
 /// Streams trajectory.csv as the loop runs (constant memory); the first write error stops
 /// the writing and is reported after the run.
 struct TraceWriter<W: Write> {
@@ -325,7 +308,7 @@ impl<W: Write> Observer for TraceWriter<W> {
             return;
         }
         self.line.clear();
-        trace_row(&mut self.line, row);
+        row.write_csv(&mut self.line, fmt_f64);
         if let Err(e) = self.out.write_all(self.line.as_bytes()) {
             self.error = Some(e);
         }
@@ -574,10 +557,24 @@ mod tests {
         let mut c = case.controller("anfsmc", None).unwrap();
         let mut rec = TraceRecorder::default();
         case.run(c.as_mut(), &mut rec).unwrap();
-        let mut streamed = format!("{}\n", TraceRecorder::HEADER);
+        // The writer `auvlab track` streams trajectory.csv through, fed the same run.
+        let mut writer = TraceWriter {
+            out: Vec::new(),
+            line: String::new(),
+            error: None,
+            rows: 0,
+            bar: ProgressBar::hidden(),
+        };
         for r in &rec.rows {
-            trace_row(&mut streamed, r);
+            writer.observe(r);
         }
+        assert!(writer.error.is_none());
+        assert_eq!(writer.rows, rec.rows.len() as u64);
+        let streamed = format!(
+            "{}\n{}",
+            TraceRecorder::HEADER,
+            String::from_utf8(writer.out).unwrap()
+        );
         assert_eq!(streamed, rec.to_csv(fmt_f64));
         assert!(rec.rows.iter().any(|r| r.saturated));
     }
