@@ -29,12 +29,9 @@ pub enum BaselineError {
         /// What is wrong.
         message: String,
     },
-    /// A parameter file that does not parse as TOML; the parser's error is shown in the
-    /// message.
-    #[error("parameter file: {0}")]
-    ParamsToml(toml::de::Error),
-    /// A parameter table whose keys or values are wrong (an unknown parameter, a value of
-    /// the wrong type); the message names the key.
+    /// A parameter file that does not parse as TOML (`ParamError::Syntax`, with toml's error)
+    /// or whose keys or values are wrong (an unknown parameter, a value of the wrong type;
+    /// the message names the key).
     #[error("parameter file: {0}")]
     ParamsFile(auv_core::ParamError),
     /// The QPSO optimiser behind the MPC refused its problem or settings; its error is shown
@@ -67,12 +64,6 @@ impl BaselineError {
         rule: impl Into<Cow<'static, str>>,
     ) -> Self {
         Self::Invalid(InvalidValue::new(field, value, rule))
-    }
-}
-
-impl From<toml::de::Error> for BaselineError {
-    fn from(e: toml::de::Error) -> Self {
-        Self::ParamsToml(e)
     }
 }
 

@@ -18,12 +18,9 @@ pub enum AnsError {
     /// A vector of the wrong length.
     #[error(transparent)]
     Length(#[from] WrongLength),
-    /// A parameter file that does not parse as TOML; the parser's error is shown in the
-    /// message.
-    #[error("parameter file: {0}")]
-    ParamsToml(toml::de::Error),
-    /// A parameter table whose keys or values are wrong (an unknown parameter, a value of
-    /// the wrong type); the message names the key.
+    /// A parameter file that does not parse as TOML (`ParamError::Syntax`, with toml's error)
+    /// or whose keys or values are wrong (an unknown parameter, a value of the wrong type;
+    /// the message names the key).
     #[error("parameter file: {0}")]
     ParamsFile(auv_core::ParamError),
     /// The RBF network rejected its configuration.
@@ -39,12 +36,6 @@ impl AnsError {
         rule: impl Into<Cow<'static, str>>,
     ) -> Self {
         Self::Invalid(InvalidValue::new(field, value, rule))
-    }
-}
-
-impl From<toml::de::Error> for AnsError {
-    fn from(e: toml::de::Error) -> Self {
-        Self::ParamsToml(e)
     }
 }
 
