@@ -1,5 +1,6 @@
 //! Real-coded genetic algorithm.
 
+use crate::algorithms::check_nonnegative;
 use crate::core::{Best, Context, Population, Solver, SolverState, sort_indices};
 use crate::error::{Error, Result};
 use crate::rng::{Rng, UnitThreshold};
@@ -133,17 +134,6 @@ fn check_prob(v: f64, name: &'static str) -> Result<()> {
     Ok(())
 }
 
-fn check_pos(v: f64, name: &'static str) -> Result<()> {
-    if !(v.is_finite() && v >= 0.0) {
-        return Err(Error::Parameter {
-            name,
-            value: v,
-            allowed: "a finite number >= 0",
-        });
-    }
-    Ok(())
-}
-
 impl Solver for Ga {
     type State = GaState;
 
@@ -168,12 +158,12 @@ impl Solver for Ga {
             check_prob(p, "Ga.mutation_prob")?;
         }
         match self.crossover {
-            Crossover::Sbx { eta } => check_pos(eta, "Ga.crossover.eta")?,
-            Crossover::Blend { alpha } => check_pos(alpha, "Ga.crossover.alpha")?,
+            Crossover::Sbx { eta } => check_nonnegative(eta, "Ga.crossover.eta")?,
+            Crossover::Blend { alpha } => check_nonnegative(alpha, "Ga.crossover.alpha")?,
         }
         match self.mutation {
-            Mutation::Polynomial { eta } => check_pos(eta, "Ga.mutation.eta")?,
-            Mutation::Gaussian { sigma0 } => check_pos(sigma0, "Ga.mutation.sigma0")?,
+            Mutation::Polynomial { eta } => check_nonnegative(eta, "Ga.mutation.eta")?,
+            Mutation::Gaussian { sigma0 } => check_nonnegative(sigma0, "Ga.mutation.sigma0")?,
         }
         Ok(())
     }

@@ -1,5 +1,6 @@
 //! Grey wolf optimisers: canonical GWO and the HGWO-SA reconstruction.
 
+use crate::algorithms::check_positive;
 use crate::core::{Best, Context, Population, Solver, SolverState, max_bound, metropolis_bound};
 use crate::error::{Error, Result};
 use crate::problem::Bounds;
@@ -297,17 +298,6 @@ fn gwo_init(pop: Population, mode: LeaderMode) -> GwoState {
     }
 }
 
-fn check_a(a: f64, name: &'static str) -> Result<()> {
-    if !(a.is_finite() && a > 0.0) {
-        return Err(Error::Parameter {
-            name,
-            value: a,
-            allowed: "a finite number > 0",
-        });
-    }
-    Ok(())
-}
-
 impl Solver for Gwo {
     type State = GwoState;
 
@@ -320,7 +310,7 @@ impl Solver for Gwo {
     }
 
     fn validate(&self) -> Result<()> {
-        check_a(self.a_start, "Gwo.a_start")
+        check_positive(self.a_start, "Gwo.a_start")
     }
 
     fn init(&self, initial: Population, _ctx: &mut Context<'_, '_>) -> GwoState {
@@ -456,7 +446,7 @@ impl Solver for HgwoSa {
     }
 
     fn validate(&self) -> Result<()> {
-        check_a(self.a_start, "HgwoSa.a_start")?;
+        check_positive(self.a_start, "HgwoSa.a_start")?;
         if !(self.cooling > 0.0 && self.cooling <= 1.0) {
             return Err(Error::Parameter {
                 name: "HgwoSa.cooling",
@@ -464,14 +454,8 @@ impl Solver for HgwoSa {
                 allowed: "0 < cooling <= 1",
             });
         }
-        if let Some(t0) = self.t0
-            && !(t0.is_finite() && t0 > 0.0)
-        {
-            return Err(Error::Parameter {
-                name: "HgwoSa.t0",
-                value: t0,
-                allowed: "a finite number > 0",
-            });
+        if let Some(t0) = self.t0 {
+            check_positive(t0, "HgwoSa.t0")?;
         }
         Ok(())
     }

@@ -1,8 +1,9 @@
 //! I-GWO with dimension learning-based hunting (Nadimi-Shahraki, Taghian & Mirjalili 2021).
 
 use super::gwo::{Leaders, gwo_move};
+use crate::algorithms::check_positive;
 use crate::core::{Best, Context, Population, Solver, SolverState, midpoint_repair};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::rng::unit_to_index;
 use serde::{Deserialize, Serialize};
 
@@ -86,14 +87,7 @@ impl Solver for IgwoDlh {
     }
 
     fn validate(&self) -> Result<()> {
-        if !(self.a_start.is_finite() && self.a_start > 0.0) {
-            return Err(Error::Parameter {
-                name: "IgwoDlh.a_start",
-                value: self.a_start,
-                allowed: "a finite number > 0",
-            });
-        }
-        Ok(())
+        check_positive(self.a_start, "IgwoDlh.a_start")
     }
 
     fn evaluations_per_iteration(&self, n: usize) -> usize {

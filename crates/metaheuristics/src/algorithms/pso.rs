@@ -1,7 +1,8 @@
 //! Inertia-weight particle swarm optimisation.
 
+use crate::algorithms::{check_nonnegative, check_positive};
 use crate::core::{Best, Context, Population, Solver, SolverState};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use serde::{Deserialize, Serialize};
 
 /// What happens to a particle component that leaves the box.
@@ -138,29 +139,10 @@ impl Solver for Pso {
             (self.c1, "Pso.c1"),
             (self.c2, "Pso.c2"),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(Error::Parameter {
-                    name,
-                    value: v,
-                    allowed: "a finite number >= 0",
-                });
-            }
+            check_nonnegative(v, name)?;
         }
-        if !(self.v_init_frac.is_finite() && self.v_init_frac >= 0.0) {
-            return Err(Error::Parameter {
-                name: "Pso.v_init_frac",
-                value: self.v_init_frac,
-                allowed: "a finite number >= 0",
-            });
-        }
-        if !(self.v_max_frac.is_finite() && self.v_max_frac > 0.0) {
-            return Err(Error::Parameter {
-                name: "Pso.v_max_frac",
-                value: self.v_max_frac,
-                allowed: "a finite number > 0",
-            });
-        }
-        Ok(())
+        check_nonnegative(self.v_init_frac, "Pso.v_init_frac")?;
+        check_positive(self.v_max_frac, "Pso.v_max_frac")
     }
 
     fn init(&self, pop: Population, ctx: &mut Context<'_, '_>) -> PsoState {

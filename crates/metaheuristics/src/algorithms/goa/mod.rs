@@ -5,6 +5,7 @@
 
 mod kernel;
 
+use crate::algorithms::check_positive;
 use crate::core::{Best, Context, Population, Solver, SolverState};
 use crate::error::{Error, Result};
 use kernel::ForceTable;
@@ -149,13 +150,7 @@ impl Solver for Goa {
             (self.f, "Goa.f"),
             (self.l, "Goa.l"),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(Error::Parameter {
-                    name,
-                    value: v,
-                    allowed: "a finite number > 0",
-                });
-            }
+            check_positive(v, name)?;
         }
         if self.c_min > self.c_max {
             return Err(Error::Parameter {
