@@ -18,18 +18,28 @@ use experiments::{
 const STEP: f64 = 0.01;
 
 fn anfsga(model: &Remus) -> AnfsgaController {
+    anfsga_at(model, STEP)
+}
+
+/// ANFSGA with its defaults for sample time `step`.
+fn anfsga_at(model: &Remus, step: f64) -> AnfsgaController {
     AnfsgaController::new(
         AnfsgaParams::default(),
-        AnfsgaSettings::new(STEP, DEFAULT_TAU_MAX),
+        AnfsgaSettings::new(step, DEFAULT_TAU_MAX),
         model,
     )
     .unwrap()
 }
 
 fn anfsmc(model: &Remus) -> AnfsmcController {
+    anfsmc_at(model, STEP)
+}
+
+/// ANFSMC with its defaults for sample time `step`.
+fn anfsmc_at(model: &Remus, step: f64) -> AnfsmcController {
     AnfsmcController::new(
         AnfsmcParams::default(),
-        AnfsmcSettings::new(STEP, DEFAULT_TAU_MAX),
+        AnfsmcSettings::new(step, DEFAULT_TAU_MAX),
         model,
     )
     .unwrap()
@@ -116,12 +126,10 @@ fn the_spec_table_is_a_weaker_anfsga() {
 
 #[test]
 fn runs_are_deterministic_and_reset_restores_the_initial_state() {
-    let model = Remus::prestero();
     let controllers: [Box<dyn Fn() -> Box<dyn Controller>>; 2] = [
         Box::new(|| Box::new(anfsga(&Remus::prestero()))),
         Box::new(|| Box::new(anfsmc(&Remus::prestero()))),
     ];
-    let _ = model;
     for make in &controllers {
         let mut a = make();
         let mut b = make();
@@ -157,35 +165,14 @@ fn runs_are_deterministic_and_reset_restores_the_initial_state() {
 /// the same seeds: a chatter with another cause (a sign or a unit error) fails here.
 #[test]
 fn disturbed_runs_stay_bounded() {
-    let ga = |step: f64| -> Box<dyn Controller> {
-        Box::new(
-            AnfsgaController::new(
-                AnfsgaParams::default(),
-                AnfsgaSettings::new(step, DEFAULT_TAU_MAX),
-                &Remus::prestero(),
-            )
-            .unwrap(),
-        )
-    };
-    let mc = |step: f64| -> Box<dyn Controller> {
-        Box::new(
-            AnfsmcController::new(
-                AnfsmcParams::default(),
-                AnfsmcSettings::new(step, DEFAULT_TAU_MAX),
-                &Remus::prestero(),
-            )
-            .unwrap(),
-        )
-    };
-    type Make<'a> = &'a dyn Fn(f64) -> Box<dyn Controller>;
-    let cases: [(&str, Make, f64); 3] = [
-        ("anfsga", &ga, STEP),
-        ("anfsga", &ga, STEP / 2.0),
-        ("anfsmc", &mc, STEP),
-    ];
-    for (name, make, step) in cases {
+    let model = Remus::prestero();
+    for (name, step) in [("anfsga", STEP), ("anfsga", STEP / 2.0), ("anfsmc", STEP)] {
         for seed in [1, 2] {
-            let r = disturbed_at(make(step).as_mut(), seed, step);
+            let mut c: Box<dyn Controller> = match name {
+                "anfsga" => Box::new(anfsga_at(&model, step)),
+                _ => Box::new(anfsmc_at(&model, step)),
+            };
+            let r = disturbed_at(c.as_mut(), seed, step);
             assert!(!r.diverged, "{name} seed {seed}: {:?}", r.reason);
             let m = &r.metrics;
             assert!(
