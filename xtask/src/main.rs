@@ -132,9 +132,16 @@ fn ci(root: &Path) -> Result<()> {
     )
 }
 
-/// The crates whose results go through the run-time AVX2 dispatch of `metaheuristics`
-/// (it and its dependents): CI tests them a second time on the portable path.
-const DISPATCH_DEPENDENT: [&str; 4] = ["metaheuristics", "baselines", "experiments", "auvlab"];
+/// The crates whose results go through the run-time AVX2 dispatch of `auvlab-simd` (the
+/// optimisers' kernels, the lane-batched closed loop, and their dependents): CI tests them a
+/// second time on the portable path.
+const DISPATCH_DEPENDENT: [&str; 5] = [
+    "auvlab-simd",
+    "metaheuristics",
+    "baselines",
+    "experiments",
+    "auvlab",
+];
 
 /// `AUVLAB_PORTABLE=1 cargo test --locked -p …` over [`DISPATCH_DEPENDENT`]: the suite on
 /// the portable code path (the first pass ran the AVX2 kernels where the CPU has them).

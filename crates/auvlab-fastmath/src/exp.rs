@@ -1,6 +1,6 @@
 //! e^x for x ≤ 0, scalar and branch-free: fdlibm's `__ieee754_exp` without its branches.
 
-use crate::round_to_int;
+use crate::{ROUND, Real};
 
 /// Below this argument [`exp_nonpositive`] returns 0 (e^−708 ≈ 3.3e-308, the last value
 /// before the result would become subnormal).
@@ -38,21 +38,28 @@ const P5: f64 = 4.138_136_797_057_238_460_39e-8;
 /// Edge cases: ±0 and subnormal x give exactly 1; x < [`EXP_ARG_MIN`] (−∞ included) gives
 /// exactly 0 (the true value is below 3.3e-308); positive x is clamped to 0 and gives 1;
 /// NaN gives NaN.
+///
+/// Generic over the lane type ([`Real`]: `f64`, or four arguments in [`crate::F64x4`], each
+/// lane the bits of the `f64` call): one kernel, whose every step is one operation over the
+/// lanes (the scaling step [`Real::pow2_of_rounding_sum`] included), so that four lanes run
+/// as four-wide instructions where the CPU has them.
 #[inline(always)]
-pub fn exp_nonpositive(x: f64) -> f64 {
+pub fn exp_nonpositive<T: Real>(x: T) -> T {
+    let s = T::splat;
     let xc = x.clamp(EXP_ARG_MIN, 0.0);
-    let (k, kbits) = round_to_int(xc * INV_LN2);
-    let hi = xc - k * LN2_HI;
-    let lo = k * LN2_LO;
+    // round_to_int, over the lanes.
+    let sum = xc * s(INV_LN2) + s(ROUND);
+    let k = sum - s(ROUND);
+    let hi = xc - k * s(LN2_HI);
+    let lo = k * s(LN2_LO);
     let r = hi - lo;
     let t = r * r;
     // The degree-5 polynomial in t split in two halves: a shorter dependency chain.
     let t2 = t * t;
-    let p = (P1 + t * P2) + t2 * ((P3 + t * P4) + t2 * P5);
+    let p = (s(P1) + t * s(P2)) + t2 * ((s(P3) + t * s(P4)) + t2 * s(P5));
     let c = r - t * p;
-    let y = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
+    let y = s(1.0) - ((lo - (r * c) / (s(2.0) - c)) - hi);
     // 2^k from the low bits of the rounding sum (k ∈ [−1022, 0]): (k << 52) + bias.
-    let scale = f64::from_bits((kbits << 52).wrapping_add(0x3ff0_0000_0000_0000));
-    let v = y * scale;
-    if x < EXP_ARG_MIN { 0.0 } else { v }
+    let v = y * T::pow2_of_rounding_sum(sum);
+    T::select(x.lt(s(EXP_ARG_MIN)), T::zero(), v)
 }

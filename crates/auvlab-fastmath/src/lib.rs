@@ -11,7 +11,10 @@
 //!   for the per-component wave and uncertainty sums;
 //! * [`exp2_neg_lanes`]: 2^u, u ≤ 0, of a fixed-size array, for depth attenuation;
 //! * [`exp_nonpositive`]: scalar e^x, x ≤ 0, fdlibm's kernel, for Gaussian factors;
-//! * [`accuracy`]: the seeded sampler and error statistics every kernel's test uses.
+//! * [`accuracy`]: the seeded sampler and error statistics every kernel's test uses;
+//! * [`Real`]: the lane type (`f64`, or four runs in [`F64x4`]) over which the kernels that
+//!   the lane-batched closed loop calls are written once ([`exp_nonpositive`]); the
+//!   simulation code re-exports it through `auvlab-simd`.
 //!
 //! # Accuracy
 //!
@@ -49,14 +52,17 @@
 //!
 //! The one fast kernel outside this crate is `metaheuristics::benchmarks::cos_2pi` (cos 2πx
 //! for the benchmark functions, with its own copy of the 1.5·2⁵² rounding): the optimiser
-//! crate depends on no workspace crate, this one included.
+//! crate stands apart from the simulation and reaches this crate only through the dispatch
+//! leaf `auvlab-simd`.
 pub mod accuracy;
 mod exp;
 mod lanes;
+mod real;
 mod sin_cos;
 
 pub use exp::{EXP_ARG_MIN, exp_nonpositive};
 pub use lanes::{EXP2_ARG_MIN, SIN_LANES_ARG_MAX, exp2_neg_lanes, sin_lanes, sin_std_lanes};
+pub use real::{F64x4, Mask, Mask4, Real};
 pub use sin_cos::{SIN_COS_ARG_MAX, sin_cos};
 
 /// 1.5·2⁵²: for |y| < 2⁵¹, y + 1.5·2⁵² is rounded (to nearest, ties to even) to an integer n,
