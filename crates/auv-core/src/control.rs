@@ -7,6 +7,8 @@
 //! returns it to its initial value.
 
 use crate::{ControlInput, Eta, Nu};
+use auvlab_simd::{Mask as _, Real};
+use nalgebra::SVector;
 
 /// The reference at one instant: pose η_d and its first two time derivatives (earth frame,
 /// angles continuous, i.e. not wrapped).
@@ -93,17 +95,27 @@ pub fn wrap_angle(a: f64) -> f64 {
 /// common case: an error a with a + π ∈ [0, 2π) has (a + π) mod 2π = a + π exactly, so the
 /// wrapped value is (a + π) − π; any other error goes through [`wrap_angle`]. The result is
 /// bit for bit `wrap_angle` applied to each angle (test `tracking_error_is_wrap_angle_bit_for_bit`).
-#[inline]
-pub fn tracking_error(reference: &Eta, measured: &Eta) -> Eta {
+///
+/// Generic over the lane type (`f64`, or four runs in `auvlab_simd::F64x4`): the common case
+/// is a select per lane, and [`wrap_angle`] is called lane by lane only when some lane needs
+/// it, so every lane is bit for bit the `f64` result (test `tracking_error_lanes_are_scalar`).
+#[inline(always)]
+pub fn tracking_error<T: Real>(
+    reference: &SVector<T, 6>,
+    measured: &SVector<T, 6>,
+) -> SVector<T, 6> {
     use std::f64::consts::{PI, TAU};
     let mut e = reference - measured;
     for i in 3..6 {
-        let x = e[i] + PI;
-        e[i] = if (0.0..TAU).contains(&x) {
-            let r = x - PI;
-            if r == -PI { PI } else { r }
+        let a = e[i];
+        let x = a + T::splat(PI);
+        let fast = x.ge(T::zero()) & x.lt(T::splat(TAU));
+        let r = x - T::splat(PI);
+        let r = T::select(r.eq(T::splat(-PI)), T::splat(PI), r);
+        e[i] = if fast.all() {
+            r
         } else {
-            wrap_angle(e[i])
+            T::select(fast, r, a.map(wrap_angle))
         };
     }
     e
@@ -166,6 +178,54 @@ mod tests {
                 let got = tracking_error(&r, &m);
                 for j in 0..6 {
                     assert_eq!(got[j].to_bits(), want[j].to_bits(), "{a} {b} {j}");
+                }
+            }
+        }
+    }
+
+    /// Lanes of [`tracking_error`] are the scalar function, bit for bit, with lanes on the
+    /// fast path and lanes through `wrap_angle` side by side.
+    #[test]
+    fn tracking_error_lanes_are_scalar() {
+        use auvlab_simd::{F64x4, Real as _};
+        use std::f64::consts::PI;
+        let specials = [
+            0.0,
+            -0.0,
+            PI,
+            -PI,
+            PI + 1e-15,
+            -PI - 1e-15,
+            2.0 * PI,
+            -2.0 * PI,
+            3.0 * PI,
+            1e-17,
+            1e10,
+            -7.5,
+            1e300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.3,
+            -3.0,
+            4e-16,
+        ];
+        let pack = |v: &[Eta; 4]| SVector::<F64x4, 6>::from_fn(|j, _| F64x4::from_fn(|i| v[i][j]));
+        for w in specials.windows(4) {
+            for b in [0.0, 0.3, -PI, PI - 1e-16, 5.0] {
+                let r: [Eta; 4] =
+                    std::array::from_fn(|i| Eta::new(1.0, 2.0, 3.0, w[i], b - w[i], w[i] + b));
+                let m: [Eta; 4] = std::array::from_fn(|i| Eta::new(0.5, -1.0, w[i], b, w[i], -b));
+                let got = tracking_error(&pack(&r), &pack(&m));
+                for i in 0..4 {
+                    let want = tracking_error(&r[i], &m[i]);
+                    for j in 0..6 {
+                        assert_eq!(
+                            got[j].lane(i).to_bits(),
+                            want[j].to_bits(),
+                            "{w:?} {b} {i} {j}"
+                        );
+                    }
                 }
             }
         }

@@ -1,6 +1,8 @@
 //! Inputs to the vehicle: actuators, or a generalised 6-DOF force, through one type.
 
 use crate::Tau;
+use auvlab_simd::{Mask as _, Real};
+use nalgebra::SVector;
 
 /// Fin and propeller commands (Prestero's actuators).
 ///
@@ -61,30 +63,40 @@ impl InputLimits {
 /// ρ = maxᵢ |τᵢ| / τ_max,i; if ρ > 1 the whole vector is scaled by 1/ρ, so the coupled 6-DOF
 /// command keeps its direction (clipping each axis separately would distort it). Returns the
 /// (possibly scaled) force and ρ; ρ > 1 means the command was saturated.
-#[inline]
-pub fn saturate_direction(tau: &Tau, tau_max: &Tau) -> (Tau, f64) {
-    let rho = (0..6)
-        .map(|i| tau[i].abs() / tau_max[i])
-        .fold(0.0, f64::max);
-    if rho > 1.0 {
-        (tau / rho, rho)
-    } else {
-        (*tau, rho)
+///
+/// Generic over the lane type (`f64`, or four runs' forces in `auvlab_simd::F64x4`, one
+/// limit for all): the branch is a select per lane, so every lane is the `f64` result.
+#[inline(always)]
+pub fn saturate_direction<T: Real>(tau: &SVector<T, 6>, tau_max: &Tau) -> (SVector<T, 6>, T) {
+    // The fold of f64::max from 0 in axis order.
+    let mut rho = T::zero();
+    for i in 0..6 {
+        rho = rho.max(tau[i].abs() / T::splat(tau_max[i]));
     }
+    let over = rho.gt(T::one());
+    let scaled = if over.any() {
+        SVector::from_fn(|i, _| T::select(over, tau[i] / rho, tau[i]))
+    } else {
+        *tau
+    };
+    (scaled, rho)
 }
 
 /// A controller's last step on its demand (`docs/controllers.md#the-law-step-by-step`, step 8):
 /// [`saturate_direction`], and a non-finite demand replaced by τ = 0 and flagged as saturated
 /// (so the controller's adaptive states freeze on it). Returns (τ, ρ, saturated).
-#[inline]
-pub fn saturate_demand(tau: &Tau, tau_max: &Tau) -> (Tau, f64, bool) {
+///
+/// Generic over the lane type as [`saturate_direction`]; `saturated` is a mask (a `bool` at
+/// `T = f64`), set in every lane whose demand was scaled or replaced.
+#[inline(always)]
+pub fn saturate_demand<T: Real>(tau: &SVector<T, 6>, tau_max: &Tau) -> (SVector<T, 6>, T, T::Mask) {
     let (scaled, rho) = saturate_direction(tau, tau_max);
-    let finite = rho.is_finite() && scaled.iter().all(|v| v.is_finite());
-    if finite {
-        (scaled, rho, rho > 1.0)
-    } else {
-        (Tau::zeros(), rho, true)
+    let mut finite = rho.is_finite();
+    for v in scaled.iter() {
+        finite = finite & v.is_finite();
     }
+    let tau = SVector::from_fn(|i, _| T::select(finite, scaled[i], T::zero()));
+    (tau, rho, !finite | rho.gt(T::one()))
 }
 
 #[cfg(test)]
@@ -137,6 +149,40 @@ mod tests {
                 assert_eq!((a.rudder, a.stern_plane, a.thrust), (0.2, -0.2, 3.0))
             }
             _ => unreachable!(),
+        }
+    }
+
+    /// Lanes of [`saturate_demand`] are the scalar function, bit for bit: lanes inside the
+    /// limits, over them, and non-finite side by side.
+    #[test]
+    fn saturate_demand_lanes_are_scalar() {
+        use auvlab_simd::{F64x4, Mask as _, Real as _};
+        let lim = Tau::new(300.0, 600.0, 600.0, 20.0, 100.0, 200.0);
+        let demands = [
+            Tau::new(1.0, -2.0, 3.0, 0.5, 1.0, 2.0),
+            Tau::new(600.0, 300.0, 0.0, 0.0, 0.0, 0.0),
+            Tau::new(f64::NAN, 1.0, 0.0, 0.0, 0.0, 0.0),
+            Tau::new(-0.0, 0.0, -0.0, 20.0, -100.0, 200.0),
+            Tau::new(f64::INFINITY, 1.0, 0.0, 0.0, 0.0, 0.0),
+            Tau::new(1e300, -1e300, 1e300, 1e300, 1e300, 1e300),
+            Tau::new(300.0000001, 0.0, 0.0, -20.0, 0.0, 0.0),
+            Tau::new(0.0, 0.0, 0.0, 0.0, f64::NEG_INFINITY, f64::NAN),
+        ];
+        for w in demands.windows(4) {
+            let lanes = SVector::<F64x4, 6>::from_fn(|j, _| F64x4::from_fn(|i| w[i][j]));
+            let (tau, rho, sat) = saturate_demand(&lanes, &lim);
+            let (tau_d, rho_d) = saturate_direction(&lanes, &lim);
+            for (i, d) in w.iter().enumerate() {
+                let (want, want_rho, want_sat) = saturate_demand(d, &lim);
+                let (want_d, _) = saturate_direction(d, &lim);
+                assert_eq!(rho.lane(i).to_bits(), want_rho.to_bits(), "{d}");
+                assert_eq!(rho_d.lane(i).to_bits(), want_rho.to_bits(), "{d}");
+                assert_eq!(sat.lane(i), want_sat, "{d}");
+                for j in 0..6 {
+                    assert_eq!(tau[j].lane(i).to_bits(), want[j].to_bits(), "{d}");
+                    assert_eq!(tau_d[j].lane(i).to_bits(), want_d[j].to_bits(), "{d}");
+                }
+            }
         }
     }
 }

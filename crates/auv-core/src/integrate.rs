@@ -1,6 +1,6 @@
 //! Integrators: classical RK4 at a fixed step, and adaptive Dormand–Prince 5(4).
 
-use crate::{CoreError, Dynamics, StateVector};
+use crate::{AddScaled, CoreError, Dynamics, StateVector};
 
 /// Classical fourth-order Runge–Kutta at a fixed step; the input is held over the step.
 ///
@@ -29,7 +29,7 @@ impl Rk4 {
     /// One step from `(t, x)` with input `u` held over `[t, t + h]`.
     #[inline]
     pub fn step<D: Dynamics>(&self, sys: &D, t: f64, x: &D::State, u: &D::Input) -> D::State {
-        let mut next = Self::stages(self.h, t, x, |t, x| sys.derivative(t, x, u));
+        let mut next = Self::stages(self.h, t, x, |t, x: &D::State| sys.derivative(t, x, u));
         sys.project(&mut next);
         next
     }
@@ -41,15 +41,38 @@ impl Rk4 {
     /// environment) and must give the same bits as `step` (same stage times, same operation
     /// order). No allocation.
     #[inline(always)]
-    pub fn stages<S: StateVector>(h: f64, t: f64, x: &S, mut f: impl FnMut(f64, &S) -> S) -> S {
-        let k1 = f(t, x);
-        let k2 = f(t + 0.5 * h, &x.add_scaled(0.5 * h, &k1));
-        let k3 = f(t + 0.5 * h, &x.add_scaled(0.5 * h, &k2));
-        let k4 = f(t + h, &x.add_scaled(h, &k3));
-        x.add_scaled(h / 6.0, &k1)
-            .add_scaled(h / 3.0, &k2)
-            .add_scaled(h / 3.0, &k3)
-            .add_scaled(h / 6.0, &k4)
+    pub fn stages<S: AddScaled>(h: f64, t: f64, x: &S, mut f: impl Stage<S>) -> S {
+        // One call of `f` in a loop, not four: a caller's stage function is then inlined
+        // once (into an AVX2 build of the caller, say) instead of four times.
+        let mut k = [*x; 4];
+        for s in 0..4 {
+            let (ts, xs) = match s {
+                0 => (t, *x),
+                3 => (t + h, x.add_scaled(h, &k[2])),
+                _ => (t + 0.5 * h, x.add_scaled(0.5 * h, &k[s - 1])),
+            };
+            k[s] = f.eval(ts, &xs);
+        }
+        x.add_scaled(h / 6.0, &k[0])
+            .add_scaled(h / 3.0, &k[1])
+            .add_scaled(h / 3.0, &k[2])
+            .add_scaled(h / 6.0, &k[3])
+    }
+}
+
+/// The stage function of [`Rk4::stages`]: ẋ at `(t, x)`. Every closure `FnMut(f64, &S) -> S`
+/// is one; a hot caller implements it on a struct of its own with an `#[inline(always)]`
+/// `eval`, so that the one call in the stage loop is compiled into the caller (into an AVX2
+/// build of the caller, say) rather than left out of line.
+pub trait Stage<S> {
+    /// ẋ at `(t, x)`.
+    fn eval(&mut self, t: f64, x: &S) -> S;
+}
+
+impl<S, F: FnMut(f64, &S) -> S> Stage<S> for F {
+    #[inline(always)]
+    fn eval(&mut self, t: f64, x: &S) -> S {
+        self(t, x)
     }
 }
 

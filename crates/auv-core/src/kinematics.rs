@@ -29,9 +29,16 @@ pub fn rotation_zyx(phi: f64, theta: f64, psi: f64) -> Mat3 {
     rotation_sc(sphi, cphi, sth, cth, spsi, cpsi)
 }
 
-/// R(Θ) from the sines and cosines of φ, θ, ψ.
+/// R(Θ) from the sines and cosines of φ, θ, ψ (lane-generic: the same operations per lane).
 #[inline(always)]
-fn rotation_sc(sphi: f64, cphi: f64, sth: f64, cth: f64, spsi: f64, cpsi: f64) -> Mat3 {
+fn rotation_sc<T: auvlab_simd::Real>(
+    sphi: T,
+    cphi: T,
+    sth: T,
+    cth: T,
+    spsi: T,
+    cpsi: T,
+) -> LMat3<T> {
     matrix![
         cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth;
         spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi;
@@ -49,12 +56,13 @@ pub fn euler_rate_matrix(phi: f64, theta: f64) -> Mat3 {
 
 /// T(Θ) from the sines and cosines of φ, θ.
 #[inline(always)]
-fn rate_sc(sphi: f64, cphi: f64, sth: f64, cth: f64) -> Mat3 {
+fn rate_sc<T: auvlab_simd::Real>(sphi: T, cphi: T, sth: T, cth: T) -> LMat3<T> {
     let tth = sth / cth;
+    let (zero, one) = (T::zero(), T::one());
     matrix![
-        1.0, sphi * tth, cphi * tth;
-        0.0, cphi, -sphi;
-        0.0, sphi / cth, cphi / cth
+        one, sphi * tth, cphi * tth;
+        zero, cphi, -sphi;
+        zero, sphi / cth, cphi / cth
     ]
 }
 
@@ -68,13 +76,21 @@ pub fn euler_rate_matrix_inv(phi: f64, theta: f64) -> Mat3 {
 
 /// T(Θ)⁻¹ from the sines and cosines of φ, θ.
 #[inline(always)]
-fn rate_inv_sc(sphi: f64, cphi: f64, sth: f64, cth: f64) -> Mat3 {
+fn rate_inv_sc<T: auvlab_simd::Real>(sphi: T, cphi: T, sth: T, cth: T) -> LMat3<T> {
+    let (zero, one) = (T::zero(), T::one());
     matrix![
-        1.0, 0.0, -sth;
-        0.0, cphi, cth * sphi;
-        0.0, -sphi, cth * cphi
+        one, zero, -sth;
+        zero, cphi, cth * sphi;
+        zero, -sphi, cth * cphi
     ]
 }
+
+/// Lane-generic shorthands of [`Attitude`] and its helpers (`f64` or `auvlab_simd::F64x4`).
+type LMat3<T> = nalgebra::Matrix3<T>;
+/// A lane-generic 3-vector.
+type LVec3<T> = nalgebra::Vector3<T>;
+/// A lane-generic 6-vector (η, ν, τ of every lane).
+type LVec6<T> = nalgebra::SVector<T, 6>;
 
 /// The 6-DOF kinematic transformation J(η) = diag(R(Θ), T(Θ)) (the paper's J_η, eq. 6).
 pub fn j_matrix(eta: &Eta) -> Mat6 {
@@ -142,29 +158,36 @@ pub fn quaternion_from_euler(phi: f64, theta: f64, psi: f64) -> Vector4<f64> {
 }
 
 /// Rotation body → NED of a unit quaternion, R(q) = I + 2η S(ε) + 2 S(ε)² (Fossen 2011, eq. 2.63).
-/// The quaternion is used as given (it should be unit norm).
+/// The quaternion is used as given (it should be unit norm). Generic over the lane type
+/// (`f64`, or four runs in `auvlab_simd::F64x4`; the same operations in each lane).
 #[inline(always)]
-pub fn rotation_from_quaternion(q: &Vector4<f64>) -> Mat3 {
+pub fn rotation_from_quaternion<T: auvlab_simd::Real>(q: &Vector4<T>) -> nalgebra::Matrix3<T> {
     let (e0, e1, e2, e3) = (q[0], q[1], q[2], q[3]);
     let (e11, e22, e33) = (e1 * e1, e2 * e2, e3 * e3);
     let (e12, e13, e23) = (e1 * e2, e1 * e3, e2 * e3);
     let (e01, e02, e03) = (e0 * e1, e0 * e2, e0 * e3);
+    let (one, two) = (T::splat(1.0), T::splat(2.0));
     matrix![
-        1.0 - 2.0 * (e22 + e33), 2.0 * (e12 - e03), 2.0 * (e13 + e02);
-        2.0 * (e12 + e03), 1.0 - 2.0 * (e11 + e33), 2.0 * (e23 - e01);
-        2.0 * (e13 - e02), 2.0 * (e23 + e01), 1.0 - 2.0 * (e11 + e22)
+        one - two * (e22 + e33), two * (e12 - e03), two * (e13 + e02);
+        two * (e12 + e03), one - two * (e11 + e33), two * (e23 - e01);
+        two * (e13 - e02), two * (e23 + e01), one - two * (e11 + e22)
     ]
 }
 
 /// Quaternion kinematics q̇ = T_q(q) ω = ½ [−εᵀω; ηω + ε × ω] (Fossen 2011, eq. 2.78).
+/// Generic over the lane type, as [`rotation_from_quaternion`].
 #[inline(always)]
-pub fn quaternion_rate(q: &Vector4<f64>, w: &Vec3) -> Vector4<f64> {
+pub fn quaternion_rate<T: auvlab_simd::Real>(
+    q: &Vector4<T>,
+    w: &nalgebra::Vector3<T>,
+) -> Vector4<T> {
     let (e0, e1, e2, e3) = (q[0], q[1], q[2], q[3]);
+    let half = T::splat(0.5);
     Vector4::new(
-        -0.5 * (e1 * w.x + e2 * w.y + e3 * w.z),
-        0.5 * (e0 * w.x + e2 * w.z - e3 * w.y),
-        0.5 * (e0 * w.y + e3 * w.x - e1 * w.z),
-        0.5 * (e0 * w.z + e1 * w.y - e2 * w.x),
+        -half * (e1 * w.x + e2 * w.y + e3 * w.z),
+        half * (e0 * w.x + e2 * w.z - e3 * w.y),
+        half * (e0 * w.y + e3 * w.x - e1 * w.z),
+        half * (e0 * w.z + e1 * w.y - e2 * w.x),
     )
 }
 
@@ -176,35 +199,54 @@ pub fn unwrap_near(angle: f64, previous: f64) -> f64 {
 }
 
 /// The measured body velocities and the earth-frame rate they give ([`Attitude::earth_rates`]).
+///
+/// Generic over the lane type (`f64` by default; `auvlab_simd::F64x4` for four runs).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EarthRates {
+pub struct EarthRates<T: auvlab_simd::Real = f64> {
     /// Body linear velocity v = (u, v, w).
-    pub v: Vec3,
+    pub v: LVec3<T>,
     /// Body angular velocity ω = (p, q, r).
-    pub w: Vec3,
+    pub w: LVec3<T>,
     /// Euler-angle rates T(Θ)ω = (φ̇, θ̇, ψ̇).
-    pub ang: Vec3,
+    pub ang: LVec3<T>,
     /// η̇ = J(η)ν.
-    pub eta_dot: Eta,
+    pub eta_dot: LVec6<T>,
 }
 
 /// R(Θ), T(Θ), T(Θ)⁻¹ of one attitude from one evaluation of the six sin/cos (for a
 /// controller step that needs all three, and J̇ν, at the same attitude).
+///
+/// Generic over the lane type (`f64` by default; `auvlab_simd::F64x4` holds four runs'
+/// attitudes): every method is one code whose lanes compute what the `f64` code computes.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Attitude {
+pub struct Attitude<T: auvlab_simd::Real = f64> {
     /// R(Θ), body → NED.
-    pub r: Mat3,
+    pub r: LMat3<T>,
     /// T(Θ), Θ̇ = T(Θ) ω.
-    pub t: Mat3,
+    pub t: LMat3<T>,
     /// T(Θ)⁻¹.
-    pub t_inv: Mat3,
-    sphi: f64,
-    cphi: f64,
-    sth: f64,
-    cth: f64,
+    pub t_inv: LMat3<T>,
+    sphi: T,
+    cphi: T,
+    sth: T,
+    cth: T,
 }
 
-impl Attitude {
+/// `auvlab_fastmath::sin_cos` of φ, θ, ψ.
+///
+/// Not inlined on purpose: inlined into a large caller, LLVM hoists the kernel's rare
+/// `f64::sin_cos` fallback (|x| > 1e5 or NaN) above its guard, paying three libm calls on
+/// every step (`Attitude::new_fast_lanes`). The results are the same either way.
+#[inline(never)]
+fn sin_cos3(phi: f64, theta: f64, psi: f64) -> [(f64, f64); 3] {
+    [
+        auvlab_fastmath::sin_cos(phi),
+        auvlab_fastmath::sin_cos(theta),
+        auvlab_fastmath::sin_cos(psi),
+    ]
+}
+
+impl Attitude<f64> {
     /// R(Θ), T(Θ), T(Θ)⁻¹ (Fossen 2011, eqs. 2.18, 2.28–2.29).
     #[inline]
     pub fn new(phi: f64, theta: f64, psi: f64) -> Self {
@@ -218,15 +260,43 @@ impl Attitude {
     /// of `f64::sin_cos`, no libm call; `docs/fastmath.md`): for controllers' inner loops.
     #[inline]
     pub fn new_fast(phi: f64, theta: f64, psi: f64) -> Self {
-        let (sphi, cphi) = auvlab_fastmath::sin_cos(phi);
-        let (sth, cth) = auvlab_fastmath::sin_cos(theta);
-        let (spsi, cpsi) = auvlab_fastmath::sin_cos(psi);
+        Self::new_fast_lanes(phi, theta, psi)
+    }
+}
+
+impl<T: auvlab_simd::Real> Attitude<T> {
+    /// [`Attitude::new_fast`] of every lane: `auvlab_fastmath::sin_cos` called lane by lane,
+    /// then [`Attitude::from_sin_cos`]; at `T = f64` it is `new_fast`.
+    #[inline(always)]
+    pub fn new_fast_lanes(phi: T, theta: T, psi: T) -> Self {
+        if T::LANES == 1 {
+            let (sphi, cphi) = auvlab_fastmath::sin_cos(phi.lane(0));
+            let (sth, cth) = auvlab_fastmath::sin_cos(theta.lane(0));
+            let (spsi, cpsi) = auvlab_fastmath::sin_cos(psi.lane(0));
+            return Self::from_sin_cos(
+                T::splat(sphi),
+                T::splat(cphi),
+                T::splat(sth),
+                T::splat(cth),
+                T::splat(spsi),
+                T::splat(cpsi),
+            );
+        }
+        let mut sc = [T::zero(); 6];
+        for i in 0..T::LANES {
+            let lane = sin_cos3(phi.lane(i), theta.lane(i), psi.lane(i));
+            for (k, (s, c)) in lane.into_iter().enumerate() {
+                sc[2 * k].set_lane(i, s);
+                sc[2 * k + 1].set_lane(i, c);
+            }
+        }
+        let [sphi, cphi, sth, cth, spsi, cpsi] = sc;
         Self::from_sin_cos(sphi, cphi, sth, cth, spsi, cpsi)
     }
 
     /// From the sines and cosines of φ, θ, ψ.
     #[inline(always)]
-    pub fn from_sin_cos(sphi: f64, cphi: f64, sth: f64, cth: f64, spsi: f64, cpsi: f64) -> Self {
+    pub fn from_sin_cos(sphi: T, cphi: T, sth: T, cth: T, spsi: T, cpsi: T) -> Self {
         Self {
             r: rotation_sc(sphi, cphi, sth, cth, spsi, cpsi),
             t: rate_sc(sphi, cphi, sth, cth),
@@ -240,60 +310,61 @@ impl Attitude {
 
     /// J(η)⁻¹ a = [Rᵀ a_lin; T⁻¹ a_ang]: an earth-frame vector (a desired η̈, say) in the
     /// body frame, as the controllers' τ = M₀ J⁻¹ a needs it.
-    #[inline]
-    pub fn j_inv(&self, a: &Eta) -> Nu {
-        let l = self.r.transpose() * Vec3::new(a[0], a[1], a[2]);
-        let w = self.t_inv * Vec3::new(a[3], a[4], a[5]);
-        Nu::new(l.x, l.y, l.z, w.x, w.y, w.z)
+    #[inline(always)]
+    pub fn j_inv(&self, a: &LVec6<T>) -> LVec6<T> {
+        let l = self.r.transpose() * LVec3::new(a[0], a[1], a[2]);
+        let w = self.t_inv * LVec3::new(a[3], a[4], a[5]);
+        LVec6::new(l.x, l.y, l.z, w.x, w.y, w.z)
     }
 
     /// ĝ_b = Rᵀ e_z = (R₃₁, R₃₂, R₃₃): the direction of gravity in the body frame, the only
     /// part of the attitude that the restoring forces g(η) depend on.
-    #[inline]
-    pub fn gravity_body(&self) -> Vec3 {
-        Vec3::new(self.r[(2, 0)], self.r[(2, 1)], self.r[(2, 2)])
+    #[inline(always)]
+    pub fn gravity_body(&self) -> LVec3<T> {
+        LVec3::new(self.r[(2, 0)], self.r[(2, 1)], self.r[(2, 2)])
     }
 
     /// ν split into its linear and angular parts, and η̇ = J(η)ν = [R v; T ω] (eq. 6's
     /// kinematics): what every controller's step computes first from the measured state.
-    #[inline]
-    pub fn earth_rates(&self, nu: &Nu) -> EarthRates {
-        let v = Vec3::new(nu[0], nu[1], nu[2]);
-        let w = Vec3::new(nu[3], nu[4], nu[5]);
+    #[inline(always)]
+    pub fn earth_rates(&self, nu: &LVec6<T>) -> EarthRates<T> {
+        let v = LVec3::new(nu[0], nu[1], nu[2]);
+        let w = LVec3::new(nu[3], nu[4], nu[5]);
         let lin = self.r * v;
         let ang = self.t * w;
         EarthRates {
             v,
             w,
             ang,
-            eta_dot: Eta::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z),
+            eta_dot: LVec6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z),
         }
     }
 
     /// Ṫ = ∂T/∂φ φ̇ + ∂T/∂θ θ̇, the time derivative of T(Θ) along the motion (the lower
     /// block of J̇ in [`j_dot`]), from this attitude's sin/cos and the Euler rates φ̇, θ̇.
-    #[inline]
-    pub fn t_dot(&self, phi_dot: f64, theta_dot: f64) -> Mat3 {
+    #[inline(always)]
+    pub fn t_dot(&self, phi_dot: T, theta_dot: T) -> LMat3<T> {
         let (sphi, cphi, sth, cth) = (self.sphi, self.cphi, self.sth, self.cth);
         let tth = sth / cth;
         let c2 = cth * cth;
+        let z = T::zero();
         let dt_dphi = matrix![
-            0.0, cphi * tth, -sphi * tth;
-            0.0, -sphi, -cphi;
-            0.0, cphi / cth, -sphi / cth
+            z, cphi * tth, -sphi * tth;
+            z, -sphi, -cphi;
+            z, cphi / cth, -sphi / cth
         ];
         let dt_dtheta = matrix![
-            0.0, sphi / c2, cphi / c2;
-            0.0, 0.0, 0.0;
-            0.0, sphi * sth / c2, cphi * sth / c2
+            z, sphi / c2, cphi / c2;
+            z, z, z;
+            z, sphi * sth / c2, cphi * sth / c2
         ];
         dt_dphi * phi_dot + dt_dtheta * theta_dot
     }
 
     /// J̇(η, ν)ν = [R (ω × v); Ṫ ω] with Ṫ = ∂T/∂φ φ̇ + ∂T/∂θ θ̇ (pure kinematics), reusing
     /// this step's sin/cos; `ang` = T ω = (φ̇, θ̇, ψ̇).
-    #[inline]
-    pub fn j_dot_nu(&self, v: &Vec3, w: &Vec3, ang: &Vec3) -> Eta {
+    #[inline(always)]
+    pub fn j_dot_nu(&self, v: &LVec3<T>, w: &LVec3<T>, ang: &LVec3<T>) -> LVec6<T> {
         let lin = self.r * w.cross(v);
         let (sphi, cphi, sth, cth) = (self.sphi, self.cphi, self.sth, self.cth);
         let (q, r) = (w.y, w.z);
@@ -302,7 +373,7 @@ impl Attitude {
         let b = q * cphi - r * sphi;
         let c2 = cth * cth;
         let (phid, thetad) = (ang.x, ang.y);
-        Eta::new(
+        LVec6::new(
             lin.x,
             lin.y,
             lin.z,

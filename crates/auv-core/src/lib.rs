@@ -52,6 +52,7 @@ pub mod error;
 pub mod input;
 pub mod integrate;
 pub mod kinematics;
+pub mod lane_control;
 pub mod limits;
 pub mod nominal;
 pub mod sliding;
@@ -67,12 +68,13 @@ pub use environment::{
 };
 pub use error::{CoreError, Error, InvalidValue, OutOfBounds, Result, WrongLength};
 pub use input::{ActuatorCommand, ControlInput, InputLimits, saturate_demand, saturate_direction};
-pub use integrate::{DormandPrince45, DormandPrinceSettings, Rk4};
+pub use integrate::{DormandPrince45, DormandPrinceSettings, Rk4, Stage};
 pub use kinematics::{Attitude, EarthRates};
+pub use lane_control::LaneController;
 pub use limits::TauLimits;
 pub use nominal::NominalModel;
-pub use sliding::{SlidingFrame, body_state_inputs};
-pub use state::StateVector;
+pub use sliding::{SlidingFrame, body_state_inputs, body_state_inputs_lanes};
+pub use state::{AddScaled, StateVector};
 #[cfg(feature = "toml")]
 pub use tunable::ParamToml;
 pub use tunable::{

@@ -21,6 +21,11 @@ pub type Nu = Vector6<f64>;
 pub type Tau = Vector6<f64>;
 /// 12-vector, e.g. a stacked (ν, η) state.
 pub type Vec12 = SVector<f64, 12>;
+/// 6-vector of a lane type `T` (`auvlab_simd::Real`): η, ν or τ of `T::LANES` runs
+/// ([`Vec6`] at `T = f64`).
+pub type Vec6Of<T> = Vector6<T>;
+/// 6×6 matrix of a lane type `T` ([`Mat6`] at `T = f64`).
+pub type Mat6Of<T> = Matrix6<T>;
 
 /// Names of the six degrees of freedom, in the order of η (and of τ: X, Y, Z, K, M, N).
 pub const DOF_NAMES: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];

@@ -12,14 +12,16 @@
 //! 1e-6 over 20 s (see the tests).
 
 use crate::Remus;
+use crate::model::Fused;
 use auv_core::ControlInput;
 use auv_core::Rk4;
 use auv_core::kinematics::{
     euler_from_rotation, euler_rate_matrix, quaternion_from_euler, quaternion_rate,
     rotation_from_quaternion, rotation_zyx, unwrap_near,
 };
-use auv_core::{Environment, Eta, Mat3, Nu, Tau, Vec3, Vec12, VehicleDynamics, VehicleSnapshot};
-use nalgebra::{SVector, Vector4};
+use auv_core::{Environment, Eta, Nu, Tau, Vec3, Vec12, VehicleDynamics, VehicleSnapshot};
+use auvlab_simd::Real;
+use nalgebra::{Matrix3, SVector, Vector3, Vector4};
 
 /// 13-vector (ν, position, quaternion).
 pub type Vec13 = SVector<f64, 13>;
@@ -159,11 +161,17 @@ impl VehicleDynamics for QuaternionForm<'_> {
 
     #[inline(always)]
     fn project_state(&self, x: &mut Vec13) {
-        let n = (x[9] * x[9] + x[10] * x[10] + x[11] * x[11] + x[12] * x[12]).sqrt();
-        let inv = 1.0 / n;
-        for i in 9..13 {
-            x[i] *= inv;
-        }
+        normalise_quaternion(x);
+    }
+}
+
+/// The quaternion of a quaternion-form state renormalised to unit length (lane-generic).
+#[inline(always)]
+fn normalise_quaternion<T: Real>(x: &mut SVector<T, 13>) {
+    let n = (x[9] * x[9] + x[10] * x[10] + x[11] * x[11] + x[12] * x[12]).sqrt();
+    let inv = T::one() / n;
+    for i in 9..13 {
+        x[i] *= inv;
     }
 }
 
@@ -197,10 +205,14 @@ impl QuaternionForm<'_> {
         let mut next = match input {
             ControlInput::Generalized(_) => {
                 let forcing = self.0.control_force(input, 0.0) + env.force;
-                Rk4::stages(h, 0.0, x, |_, x| self.derivative_forced(x, &forcing, env))
+                let has_current = env.current != Vec3::zeros() || env.current_rate != Vec3::zeros();
+                if let Some(next) = self.rk4_step_forced(h, x, &forcing, env, has_current) {
+                    return next;
+                }
+                Rk4::stages(h, 0.0, x, |_, x: &Vec13| self.derivative_forced(x, &forcing, env))
             }
             ControlInput::Actuators(_) => {
-                Rk4::stages(h, 0.0, x, |_, x| self.derivative_in(0.0, x, input, env))
+                Rk4::stages(h, 0.0, x, |_, x: &Vec13| self.derivative_in(0.0, x, input, env))
             }
         };
         self.project_state(&mut next);
@@ -208,18 +220,93 @@ impl QuaternionForm<'_> {
     }
 }
 
+impl QuaternionForm<'_> {
+    /// One RK4 step of size `h` with a state-independent force `forcing` (the saturated
+    /// generalised force plus `env.force`, summed) and the environment held, through the fused
+    /// kernel of a laterally symmetric vehicle, then the quaternion renormalised; `None` for
+    /// a vehicle without the kernel. Written once over the lane type: at `T = f64` it is
+    /// [`QuaternionForm::rk4_step_held`]'s step for a generalised force (which calls it), and
+    /// at `T = F64x4` it advances four runs, each lane bit for bit the one run's step.
+    /// `has_current`: whether `env` has a current or a current rate (uniform over the lanes).
+    ///
+    /// The closed loop's fast path, not a stable API: hidden from the documentation.
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn rk4_step_forced<T: Real>(
+        &self,
+        h: f64,
+        x: &SVector<T, 13>,
+        forcing: &SVector<T, 6>,
+        env: &Environment<T>,
+        has_current: bool,
+    ) -> Option<SVector<T, 13>> {
+        let stage = ForcedStage {
+            fused: self.0.fused()?,
+            forcing,
+            env,
+            has_current,
+        };
+        let mut next = Rk4::stages(h, 0.0, x, stage);
+        normalise_quaternion(&mut next);
+        Some(next)
+    }
+}
+
+/// The stage function of [`QuaternionForm::rk4_step_forced`], compiled into its caller
+/// (`#[inline(always)]`, called once in the stage loop of [`Rk4::stages`]): inside an AVX2
+/// build of the lane batch it runs as AVX2 code.
+struct ForcedStage<'a, T: Real> {
+    fused: Fused<'a>,
+    forcing: &'a SVector<T, 6>,
+    env: &'a Environment<T>,
+    has_current: bool,
+}
+
+impl<T: Real> auv_core::Stage<SVector<T, 13>> for ForcedStage<'_, T> {
+    #[inline(always)]
+    fn eval(&mut self, _t: f64, x: &SVector<T, 13>) -> SVector<T, 13> {
+        // `quaternion_derivative` without its closure, which would be left out of line.
+        let (nu, rot) = quaternion_split(x);
+        let nu_dot =
+            self.fused
+                .forced_acceleration(&nu, &rot, self.forcing, self.env, self.has_current);
+        quaternion_assemble(x, &nu, &rot, &nu_dot)
+    }
+}
+
 /// ẋ of the quaternion form (ν̇, ṗ = Rν, q̇ = ½ q ⊗ ω) with ν̇ = `acceleration(ν, R)`: the
-/// kinematics both derivatives share.
+/// kinematics both derivatives share, generic over the lane type.
 #[inline(always)]
-fn quaternion_derivative(x: &Vec13, acceleration: impl FnOnce(&Nu, &Mat3) -> Nu) -> Vec13 {
-    let nu: Nu = x.fixed_rows::<6>(0).into_owned();
-    let q: Vector4<f64> = x.fixed_rows::<4>(9).into_owned();
-    let rot = rotation_from_quaternion(&q);
+fn quaternion_derivative<T: Real>(
+    x: &SVector<T, 13>,
+    acceleration: impl FnOnce(&SVector<T, 6>, &Matrix3<T>) -> SVector<T, 6>,
+) -> SVector<T, 13> {
+    let (nu, rot) = quaternion_split(x);
     let nu_dot = acceleration(&nu, &rot);
-    let pos_dot = rot * Vec3::new(nu[0], nu[1], nu[2]);
-    let q_dot = quaternion_rate(&q, &Vec3::new(nu[3], nu[4], nu[5]));
-    let mut dx = Vec13::zeros();
-    dx.fixed_rows_mut::<6>(0).copy_from(&nu_dot);
+    quaternion_assemble(x, &nu, &rot, &nu_dot)
+}
+
+/// ν and R(q) of a quaternion-form state: the first half of [`quaternion_derivative`].
+#[inline(always)]
+fn quaternion_split<T: Real>(x: &SVector<T, 13>) -> (SVector<T, 6>, Matrix3<T>) {
+    let nu: SVector<T, 6> = x.fixed_rows::<6>(0).into_owned();
+    let q: Vector4<T> = x.fixed_rows::<4>(9).into_owned();
+    (nu, rotation_from_quaternion(&q))
+}
+
+/// ẋ from ν̇, ν and R(q): the second half of [`quaternion_derivative`].
+#[inline(always)]
+fn quaternion_assemble<T: Real>(
+    x: &SVector<T, 13>,
+    nu: &SVector<T, 6>,
+    rot: &Matrix3<T>,
+    nu_dot: &SVector<T, 6>,
+) -> SVector<T, 13> {
+    let q: Vector4<T> = x.fixed_rows::<4>(9).into_owned();
+    let pos_dot = rot * Vector3::new(nu[0], nu[1], nu[2]);
+    let q_dot = quaternion_rate(&q, &Vector3::new(nu[3], nu[4], nu[5]));
+    let mut dx = SVector::<T, 13>::zeros();
+    dx.fixed_rows_mut::<6>(0).copy_from(nu_dot);
     dx.fixed_rows_mut::<3>(6).copy_from(&pos_dot);
     dx.fixed_rows_mut::<4>(9).copy_from(&q_dot);
     dx

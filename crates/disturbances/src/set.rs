@@ -5,6 +5,7 @@ use crate::uncertainty::LumpedUncertainty;
 use crate::waves::Waves;
 use auv_core::{Disturbance, Environment, VehicleSnapshot};
 use auv_dynamics::RemusParams;
+use auvlab_simd::Real;
 
 /// Current + waves + lumped uncertainty, each optional.
 ///
@@ -137,6 +138,27 @@ impl Disturbance for DisturbanceSet {
         }
         if let Some(l) = &self.lumped {
             env.acceleration = l.acceleration(t);
+        }
+        env
+    }
+
+    /// The current and the lumped uncertainty depend on time only: computed once and shared
+    /// by the lanes; the wave loads, which depend on each run's position and heading, in lanes
+    /// ([`Waves::force_lanes`]). Lane i is [`Disturbance::environment`] of lane i, bit for bit
+    /// (tested).
+    #[inline(always)]
+    fn environment_lanes<T: Real>(&self, t: f64, vehicle: &VehicleSnapshot<T>) -> Environment<T> {
+        let mut env = Environment::<T>::splat(&Environment::CALM);
+        if let Some(c) = &self.current {
+            let (v, dv) = c.velocity(t);
+            env.current = v.map(T::splat);
+            env.current_rate = dv.map(T::splat);
+        }
+        if let Some(w) = &self.waves {
+            env.force = w.force_lanes(t, vehicle);
+        }
+        if let Some(l) = &self.lumped {
+            env.acceleration = l.acceleration(t).map(T::splat);
         }
         env
     }

@@ -40,7 +40,9 @@
 use crate::DisturbanceError;
 use crate::error::check;
 use auv_core::{Disturbance, Environment, Tau, VehicleSnapshot};
-use auvlab_fastmath::{EXP2_ARG_MIN, SIN_LANES_ARG_MAX, exp2_neg_lanes, sin_lanes};
+use auvlab_fastmath::{EXP2_ARG_MIN, SIN_LANES_ARG_MAX};
+use auvlab_simd::{Mask as _, Real};
+use nalgebra::SVector;
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{LOG2_E, TAU};
@@ -273,29 +275,29 @@ struct Lane {
 
 impl Lane {
     /// σ_j / e^{−k_j z} = A_j k_j sin ϑ_j, ϑ_j = w_j t − kx_j ξ + φ_j (the reference's
-    /// expression for ϑ, evaluated in the same order).
+    /// expression for ϑ, evaluated in the same order), for every run in the lanes of `xi`.
     #[inline(always)]
-    fn slopes(&self, t: f64, xi: f64) -> [f64; LANES] {
-        let mut a = [0.0; LANES];
+    fn slopes<T: Real>(&self, t: f64, xi: T) -> [T; LANES] {
+        let mut a = [T::zero(); LANES];
         for j in 0..LANES {
-            a[j] = self.w[j] * t - self.kx[j] * xi + self.phase[j];
+            a[j] = T::splat(self.w[j] * t) - T::splat(self.kx[j]) * xi + T::splat(self.phase[j]);
         }
-        let sn = sin_lanes(a);
-        let mut s = [0.0; LANES];
+        let sn = T::sin_array(a);
+        let mut s = [T::zero(); LANES];
         for j in 0..LANES {
-            s[j] = self.slope_amp[j] * sn[j];
+            s[j] = T::splat(self.slope_amp[j]) * sn[j];
         }
         s
     }
 
     /// e^{−k_j depth}, 0 ≤ depth and k_j log₂e · depth ≤ 1020 (checked by the caller).
     #[inline(always)]
-    fn attenuation(&self, depth: f64) -> [f64; LANES] {
-        let mut u = [0.0; LANES];
+    fn attenuation<T: Real>(&self, depth: T) -> [T; LANES] {
+        let mut u = [T::zero(); LANES];
         for j in 0..LANES {
-            u[j] = self.neg_k_log2e[j] * depth;
+            u[j] = T::splat(self.neg_k_log2e[j]) * depth;
         }
-        exp2_neg_lanes(u)
+        T::exp2_neg_array(u)
     }
 }
 
@@ -367,22 +369,40 @@ impl Waves {
             .sum()
     }
 
-    /// The sums Σσ_i and Σσ_i² of paper eq. (4) at time t for a body at NED (x, y, depth z).
+    /// The sums Σσ_i and Σσ_i² of paper eq. (4) at time t for a body at NED (x, y, depth z),
+    /// for every run in the lanes of (x, y, z) (`f64`: one run; the same operations in each
+    /// lane). The components run in pairs ([`LANES`]) within each run's lane.
     #[inline(always)]
-    fn slope_sums(&self, t: f64, x: f64, y: f64, z: f64) -> (f64, f64) {
-        let xi = x * self.cos_dir + y * self.sin_dir;
+    fn slope_sums<T: Real>(&self, t: f64, x: T, y: T, z: T) -> (T, T) {
+        let xi = x * T::splat(self.cos_dir) + y * T::splat(self.sin_dir);
         // The fast kernels' ranges, checked once per call: every phase |ϑ_i| ≤ max|w| |t| +
         // max|kx| |ξ| + 2π within the sine's, and with attenuation k_i log₂e · depth ≤ 1020
         // (deeper than ~240 m for the paper's sea). Both are false for NaN input.
-        let in_range = t.abs() * self.max_w + xi.abs() * self.max_kx <= SIN_LANES_ARG_MAX - TAU
-            && (!self.depth_attenuation || z * self.max_k_log2e <= -EXP2_ARG_MIN);
-        if !in_range {
-            return self.slope_sums_std(t, xi, z);
+        let sin_ok = (T::splat(t.abs() * self.max_w) + xi.abs() * T::splat(self.max_kx))
+            .le(T::splat(SIN_LANES_ARG_MAX - TAU));
+        let in_range = if self.depth_attenuation {
+            sin_ok & (z * T::splat(self.max_k_log2e)).le(T::splat(-EXP2_ARG_MIN))
+        } else {
+            sin_ok
+        };
+        if !in_range.all() {
+            // A lane out of range (or NaN) takes the plain evaluation, each lane on its own.
+            let mut s = (T::zero(), T::zero());
+            for i in 0..T::LANES {
+                let (a, b) = if in_range.lane(i) {
+                    self.slope_sums(t, x.lane(i), y.lane(i), z.lane(i))
+                } else {
+                    self.slope_sums_std(t, xi.lane(i), z.lane(i))
+                };
+                s.0.set_lane(i, a);
+                s.1.set_lane(i, b);
+            }
+            return s;
         }
-        let mut s1 = [0.0; LANES];
-        let mut s2 = [0.0; LANES];
+        let mut s1 = [T::zero(); LANES];
+        let mut s2 = [T::zero(); LANES];
         if self.depth_attenuation {
-            let depth = z.max(0.0);
+            let depth = z.max(T::zero());
             for lane in &self.lanes {
                 let sl = lane.slopes(t, xi);
                 let e = lane.attenuation(depth);
@@ -401,7 +421,9 @@ impl Waves {
                 }
             }
         }
-        (s1.iter().sum(), s2.iter().sum())
+        // `Iterator::sum` of the partial sums: a fold from −0.
+        let sum = |v: [T; LANES]| v.into_iter().fold(T::splat(-0.0), |a, b| a + b);
+        (sum(s1), sum(s2))
     }
 
     /// [`Waves::slope_sums`] with `f64::sin`/`f64::exp`, for phases beyond the fast kernel's
@@ -433,6 +455,13 @@ impl Waves {
     /// The body-frame load [X_w, Y_w, 0, 0, 0, N_w] of paper eq. (4).
     #[inline(always)]
     pub fn force(&self, t: f64, vehicle: &VehicleSnapshot) -> Tau {
+        self.force_lanes(t, vehicle)
+    }
+
+    /// [`Waves::force`] of every run in the lanes of `vehicle` (`f64`: one run, the same
+    /// code; `F64x4`: four, each lane bit for bit its own [`Waves::force`]).
+    #[inline(always)]
+    pub fn force_lanes<T: Real>(&self, t: f64, vehicle: &VehicleSnapshot<T>) -> SVector<T, 6> {
         let p = &vehicle.position;
         let (s1, s2) = self.slope_sums(t, p.x, p.y, p.z);
         // Heading from R: (R₀₀, R₁₀) = cos θ (cos ψ, sin ψ); straight up or down (cos θ = 0)
@@ -440,22 +469,22 @@ impl Waves {
         let r = &vehicle.rotation;
         let (c, s) = (r[(0, 0)], r[(1, 0)]);
         let h2 = c * c + s * s;
-        let (cpsi, spsi) = if h2 > 1e-24 {
-            let inv = 1.0 / h2.sqrt();
-            (c * inv, s * inv)
-        } else {
-            (1.0, 0.0)
-        };
+        let level = h2.gt(T::splat(1e-24));
+        let inv = T::one() / h2.sqrt();
+        let cpsi = T::select(level, c * inv, T::one());
+        let spsi = T::select(level, s * inv, T::zero());
         // χ_e = β_w − ψ.
-        let cchi = self.cos_dir * cpsi + self.sin_dir * spsi;
-        let schi = self.sin_dir * cpsi - self.cos_dir * spsi;
-        Tau::new(
-            self.force_xy * cchi * s1,
-            -self.force_xy * schi * s1,
-            0.0,
-            0.0,
-            0.0,
-            self.force_n * 2.0 * schi * cchi * s2,
+        let (cd, sd) = (T::splat(self.cos_dir), T::splat(self.sin_dir));
+        let cchi = cd * cpsi + sd * spsi;
+        let schi = sd * cpsi - cd * spsi;
+        let zero = T::zero();
+        SVector::<T, 6>::new(
+            T::splat(self.force_xy) * cchi * s1,
+            T::splat(-self.force_xy) * schi * s1,
+            zero,
+            zero,
+            zero,
+            T::splat(self.force_n * 2.0) * schi * cchi * s2,
         )
     }
 }

@@ -13,18 +13,24 @@
 
 use crate::{AdaptationLaw, Error, GridAxis};
 use auvlab_fastmath::exp_nonpositive;
+use auvlab_simd::{Mask as _, Real};
 
 /// An N × N Gaussian grid network on two inputs: ŷ = Ŵᵀh(x), h_{ab} = g_a(x₀)·g_b(x₁).
+///
+/// Generic over the lane type `T` (`f64` by default): `Grid2Network<N, auvlab_simd::F64x4>`
+/// is four networks on one grid, with four weight sets, evaluated and adapted together;
+/// each lane computes exactly what `Grid2Network<N>` computes on that lane's inputs
+/// ([`Grid2Network::from_lanes`], [`Grid2Network::lane`]).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Grid2Network<const N: usize> {
+pub struct Grid2Network<const N: usize, T: Real = f64> {
     axes: [GridAxis; 2],
     /// Centres c_{d,k} per input d (structure of arrays).
     centres: [[f64; N]; 2],
     /// 1/(2b_d²) per input d.
     inv_two_b2: [f64; 2],
-    weights: [[f64; N]; N],
+    weights: [[T; N]; N],
     /// Factors of the last activations, h_ab = g[0][a]·g[1][b].
-    g: [[f64; N]; 2],
+    g: [[T; N]; 2],
 }
 
 impl<const N: usize> Grid2Network<N> {
@@ -68,84 +74,13 @@ impl<const N: usize> Grid2Network<N> {
         )
     }
 
-    /// ŷ(x), storing the factors of h(x) for the next [`adapt`](Self::adapt). A non-finite
-    /// input gives ŷ = 0 and h = 0, so the following adaptation does nothing (no NaN reaches
-    /// the weights).
-    ///
-    /// ŷ = Σ_b g₁,b (Σ_a g₀,a Ŵ_ab): the N column sums run in SSE2 pairs; h_ab = g₀,a g₁,b is
-    /// never stored.
-    #[inline]
-    pub fn evaluate(&mut self, x0: f64, x1: f64) -> f64 {
-        if !(x0.is_finite() && x1.is_finite()) {
-            self.g = [[0.0; N]; 2];
-            return 0.0;
-        }
-        // The 2N arguments −(x_d − c_{d,k})²/(2b_d²) in one array, then 2N exponentials.
-        let mut g = [[0.0; N]; 2];
-        for (d, x) in [x0, x1].into_iter().enumerate() {
-            let a = self.inv_two_b2[d];
-            for (gk, &c) in g[d].iter_mut().zip(&self.centres[d]) {
-                let dx = x - c;
-                *gk = -(dx * dx) * a;
-            }
-        }
-        for gk in g.as_flattened_mut() {
-            *gk = exp_nonpositive(*gk);
-        }
-        self.g = g;
-        let mut col = [0.0; N];
-        for (w_row, &ga) in self.weights.iter().zip(&g[0]) {
-            for (c, &w) in col.iter_mut().zip(w_row) {
-                *c += ga * w;
-            }
-        }
-        let mut y = 0.0;
-        for (c, &gb) in col.iter().zip(&g[1]) {
-            y += c * gb;
-        }
-        y
-    }
-
     /// One explicit-Euler step of Ŵ̇ = −γ(s·h + σŴ) with the activations of the last
     /// [`evaluate`](Self::evaluate), then projection onto ‖Ŵ‖ ≤ W_max (the same law and sign
     /// convention as [`RbfNetwork::adapt`](crate::RbfNetwork::adapt)). A non-finite `s` or
-    /// `dt` does nothing.
+    /// `dt` does nothing. It is [`adapt_lanes`](Self::adapt_lanes) at `T = f64`.
     #[inline]
     pub fn adapt(&mut self, s: f64, dt: f64, law: &AdaptationLaw) {
-        if !(s.is_finite() && dt.is_finite()) {
-            return;
-        }
-        let keep = 1.0 - dt * law.gamma() * law.sigma();
-        let push = dt * law.gamma() * s;
-        // ‖Ŵ‖² in N partial sums (one per column), so the loop runs in SSE2 pairs.
-        let mut norm2 = [0.0; N];
-        for (w_row, &ga) in self.weights.iter_mut().zip(&self.g[0]) {
-            let pa = push * ga;
-            for ((w, &gb), n2) in w_row.iter_mut().zip(&self.g[1]).zip(norm2.iter_mut()) {
-                *w = *w * keep - pa * gb;
-                *n2 += *w * *w;
-            }
-        }
-        let norm2: f64 = norm2.iter().sum();
-        let w_max = law.w_max();
-        if norm2 > w_max * w_max {
-            let scale = w_max / norm2.sqrt();
-            for row in &mut self.weights {
-                for w in row {
-                    *w *= scale;
-                }
-            }
-        }
-    }
-
-    /// The two input axes.
-    pub fn axes(&self) -> &[GridAxis; 2] {
-        &self.axes
-    }
-
-    /// The weights, row-major (first input slowest), as [`RbfNetwork`](crate::RbfNetwork) orders them.
-    pub fn weights(&self) -> &[f64] {
-        self.weights.as_flattened()
+        self.adapt_lanes(s, dt, law.gamma(), law.sigma(), law.w_max());
     }
 
     /// The activations h_ab = g₀,a g₁,b of the last evaluation, row-major (computed from
@@ -157,20 +92,185 @@ impl<const N: usize> Grid2Network<N> {
             .collect()
     }
 
-    /// The per-input factors g_{d,k} = exp(−(x_d − c_{d,k})²/(2b_d²)) of the last evaluation.
-    pub fn last_factors(&self) -> &[[f64; N]; 2] {
-        &self.g
-    }
-
     /// ‖Ŵ‖.
     pub fn weight_norm(&self) -> f64 {
         self.weights().iter().map(|w| w * w).sum::<f64>().sqrt()
     }
+}
+
+impl<const N: usize, T: Real> Grid2Network<N, T> {
+    /// `T::LANES` networks in the lanes of one: lane i holds the weights and the last
+    /// activations of `nets[i]`.
+    ///
+    /// # Errors
+    /// [`Error::Length`] (`nets`) unless there are `T::LANES` networks;
+    /// [`Error::OutOfRange`] (`nets[i].axes`, the value is the width of its first axis)
+    /// when a network's axes differ from those of `nets[0]` (the lanes share one grid).
+    pub fn from_lanes(nets: &[&Grid2Network<N>]) -> Result<Self, Error> {
+        if nets.len() != T::LANES {
+            return Err(Error::Length {
+                field: "nets",
+                expected: T::LANES,
+                actual: nets.len(),
+            });
+        }
+        let first = nets[0];
+        if let Some((i, n)) = nets.iter().enumerate().find(|(_, n)| n.axes != first.axes) {
+            return Err(Error::range_at(
+                "nets.axes",
+                i,
+                n.axes[0].width(),
+                "the axes of nets[0] (the lanes share one grid)",
+            ));
+        }
+        let pack = |f: &dyn Fn(&Grid2Network<N>) -> f64| T::from_fn(|i| f(nets[i]));
+        Ok(Self {
+            axes: first.axes.clone(),
+            centres: first.centres,
+            inv_two_b2: first.inv_two_b2,
+            weights: std::array::from_fn(|a| std::array::from_fn(|b| pack(&|n| n.weights[a][b]))),
+            g: std::array::from_fn(|d| std::array::from_fn(|k| pack(&|n| n.g[d][k]))),
+        })
+    }
+
+    /// Lane `i` as a network of its own (its weights and last activations).
+    pub fn lane(&self, i: usize) -> Grid2Network<N> {
+        Grid2Network {
+            axes: self.axes.clone(),
+            centres: self.centres,
+            inv_two_b2: self.inv_two_b2,
+            weights: self.weights.map(|row| row.map(|w| w.lane(i))),
+            g: self.g.map(|row| row.map(|v| v.lane(i))),
+        }
+    }
+
+    /// ŷ(x), storing the factors of h(x) for the next [`adapt`](Grid2Network::adapt). A
+    /// non-finite input gives ŷ = 0 and h = 0, so the following adaptation does nothing
+    /// (no NaN reaches the weights). With lanes, per lane: a lane whose input is not
+    /// finite gets ŷ = 0 and h = 0, the others their values.
+    ///
+    /// ŷ = Σ_b g₁,b (Σ_a g₀,a Ŵ_ab): the N column sums run in SSE2 pairs; h_ab = g₀,a g₁,b is
+    /// never stored.
+    ///
+    /// Inlining: with one lane the body is one out-of-line function (inlined into a control
+    /// step that evaluates six networks, it makes the step slower); with several lanes it is
+    /// inlined, so that a caller compiled with AVX2 compiles it with AVX2. Same code, same
+    /// results.
+    #[inline(always)]
+    pub fn evaluate(&mut self, x0: T, x1: T) -> T {
+        if T::LANES == 1 {
+            self.evaluate_outlined(x0, x1)
+        } else {
+            self.evaluate_inlined(x0, x1)
+        }
+    }
+
+    /// [`evaluate`](Grid2Network::evaluate), not inlined.
+    #[inline(never)]
+    fn evaluate_outlined(&mut self, x0: T, x1: T) -> T {
+        self.evaluate_inlined(x0, x1)
+    }
+
+    /// The body of [`evaluate`](Grid2Network::evaluate).
+    #[inline(always)]
+    fn evaluate_inlined(&mut self, x0: T, x1: T) -> T {
+        let finite = x0.is_finite() & x1.is_finite();
+        if !finite.any() {
+            self.g = [[T::zero(); N]; 2];
+            return T::zero();
+        }
+        // The 2N arguments −(x_d − c_{d,k})²/(2b_d²) in one array, then 2N exponentials.
+        let mut g = [[T::zero(); N]; 2];
+        for (d, x) in [x0, x1].into_iter().enumerate() {
+            let a = self.inv_two_b2[d];
+            for (gk, &c) in g[d].iter_mut().zip(&self.centres[d]) {
+                let dx = x - T::splat(c);
+                *gk = -(dx * dx) * a;
+            }
+        }
+        for gk in g.as_flattened_mut() {
+            // Lanes with a non-finite input get h = 0 (exactly the one-lane early return).
+            *gk = T::select(finite, exp_nonpositive(*gk), T::zero());
+        }
+        self.g = g;
+        let mut col = [T::zero(); N];
+        for (w_row, &ga) in self.weights.iter().zip(&g[0]) {
+            for (c, &w) in col.iter_mut().zip(w_row) {
+                *c += ga * w;
+            }
+        }
+        let mut y = T::zero();
+        for (c, &gb) in col.iter().zip(&g[1]) {
+            y += *c * gb;
+        }
+        T::select(finite, y, T::zero())
+    }
+
+    /// [`adapt`](Grid2Network::adapt) of every lane with that lane's learning rate `gamma`
+    /// and the leakage `sigma` and projection radius `w_max` all lanes share (the law of
+    /// [`AdaptationLaw`], whose checks the caller has made). A lane whose `s` is not finite
+    /// keeps its weights; a non-finite `dt` does nothing. The projection scales only the
+    /// lanes whose ‖Ŵ‖ exceeds `w_max`.
+    #[inline(always)]
+    pub fn adapt_lanes(&mut self, s: T, dt: f64, gamma: T, sigma: f64, w_max: f64) {
+        let live = s.is_finite();
+        if !(dt.is_finite() && live.any()) {
+            return;
+        }
+        let old = self.weights;
+        let keep = T::one() - T::splat(dt) * gamma * sigma;
+        let push = T::splat(dt) * gamma * s;
+        // ‖Ŵ‖² in N partial sums (one per column), so the loop runs in SSE2 pairs.
+        let mut norm2 = [T::zero(); N];
+        for (w_row, &ga) in self.weights.iter_mut().zip(&self.g[0]) {
+            let pa = push * ga;
+            for ((w, &gb), n2) in w_row.iter_mut().zip(&self.g[1]).zip(norm2.iter_mut()) {
+                *w = *w * keep - pa * gb;
+                *n2 += *w * *w;
+            }
+        }
+        // The column sums in order from 0 (as `Iterator::sum`; the partial sums are ≥ +0).
+        let mut total = T::zero();
+        for n2 in norm2 {
+            total += n2;
+        }
+        let project = total.gt(T::splat(w_max * w_max)) & live;
+        if project.any() {
+            let scale = T::splat(w_max) / total.sqrt();
+            for row in &mut self.weights {
+                for w in row {
+                    *w = T::select(project, *w * scale, *w);
+                }
+            }
+        }
+        if !live.all() {
+            for (row, old_row) in self.weights.iter_mut().zip(&old) {
+                for (w, &o) in row.iter_mut().zip(old_row) {
+                    *w = T::select(live, *w, o);
+                }
+            }
+        }
+    }
+
+    /// The two input axes.
+    pub fn axes(&self) -> &[GridAxis; 2] {
+        &self.axes
+    }
+
+    /// The weights, row-major (first input slowest), as [`RbfNetwork`](crate::RbfNetwork) orders them.
+    pub fn weights(&self) -> &[T] {
+        self.weights.as_flattened()
+    }
+
+    /// The per-input factors g_{d,k} = exp(−(x_d − c_{d,k})²/(2b_d²)) of the last evaluation.
+    pub fn last_factors(&self) -> &[[T; N]; 2] {
+        &self.g
+    }
 
     /// Weights and activations back to 0.
     pub fn reset(&mut self) {
-        self.weights = [[0.0; N]; N];
-        self.g = [[0.0; N]; 2];
+        self.weights = [[T::zero(); N]; N];
+        self.g = [[T::zero(); N]; 2];
     }
 }
 
@@ -210,6 +310,76 @@ mod tests {
             assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0));
         }
         assert!(fixed.weight_norm() <= 3.0 * (1.0 + 1e-12));
+    }
+
+    /// Four networks in the lanes of one: every output, factor and weight bit for bit the
+    /// scalar network's, with a lane of non-finite inputs, a lane of non-finite s, and γ
+    /// far apart so that the projection binds in some lanes only.
+    #[test]
+    fn lanes_are_the_scalar_networks_bit_for_bit() {
+        use auvlab_simd::F64x4;
+        let (sigma, w_max) = (1e-2, 0.8);
+        let gamma = [0.1, 500.0, 50.0, 5.0];
+        let mut scalar: Vec<Grid2Network<5>> = (0..4)
+            .map(|_| Grid2Network::<5>::uniform(-1.0, 1.0, 0.5).unwrap())
+            .collect();
+        let mut lanes = {
+            let refs: Vec<&Grid2Network<5>> = scalar.iter().collect();
+            Grid2Network::<5, F64x4>::from_lanes(&refs).unwrap()
+        };
+        let laws = gamma.map(|g| AdaptationLaw::new(g, sigma, w_max).unwrap());
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uni = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut mixed_projection = 0;
+        for k in 0..600 {
+            let mut x: [[f64; 2]; 4] = std::array::from_fn(|_| [1.5 * uni(), 1.5 * uni()]);
+            let mut s: [f64; 4] = std::array::from_fn(|_| 2.0 * uni());
+            match k % 13 {
+                3 => x[2][0] = f64::NAN,
+                6 => x[2][1] = f64::INFINITY,
+                9 => s[1] = f64::NAN,
+                11 => s[3] = f64::NEG_INFINITY,
+                _ => {}
+            }
+            let y = lanes.evaluate(F64x4::from_fn(|i| x[i][0]), F64x4::from_fn(|i| x[i][1]));
+            lanes.adapt_lanes(
+                F64x4::from_fn(|i| s[i]),
+                0.01,
+                F64x4::from_fn(|i| gamma[i]),
+                sigma,
+                w_max,
+            );
+            let mut on_radius = [false; 4];
+            for (i, net) in scalar.iter_mut().enumerate() {
+                let yi = net.evaluate(x[i][0], x[i][1]);
+                assert_eq!(y.lane(i).to_bits(), yi.to_bits(), "step {k} lane {i}");
+                let lane = lanes.lane(i);
+                for d in 0..2 {
+                    for (a, b) in lane.last_factors()[d].iter().zip(&net.last_factors()[d]) {
+                        assert_eq!(a.to_bits(), b.to_bits(), "step {k} lane {i} g");
+                    }
+                }
+                net.adapt(s[i], 0.01, &laws[i]);
+                for (a, b) in lane.weights().iter().zip(net.weights()) {
+                    assert_eq!(a.to_bits(), b.to_bits(), "step {k} lane {i} w");
+                }
+                on_radius[i] = (net.weight_norm() - w_max).abs() < 1e-12;
+            }
+            mixed_projection += (on_radius.contains(&true) && on_radius.contains(&false)) as usize;
+        }
+        assert!(mixed_projection > 100, "{mixed_projection}");
+        let refs: Vec<&Grid2Network<5>> = scalar.iter().collect();
+        assert!(Grid2Network::<5, F64x4>::from_lanes(&refs[..3]).is_err());
+        let other = Grid2Network::<5>::uniform(-1.0, 1.0, 0.4).unwrap();
+        let e = Grid2Network::<5, F64x4>::from_lanes(&[refs[0], refs[1], &other, refs[3]])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("nets[2].axes"), "{e}");
     }
 
     #[test]

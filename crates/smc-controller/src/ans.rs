@@ -1,14 +1,22 @@
 //! The ANS controller: one control step of paper eqs. (9)–(20) in the order of
 //! `docs/controllers.md#the-law-step-by-step`, on the shared sliding-mode skeleton
 //! ([`auv_core::SlidingFrame`]).
+//!
+//! The step is written once, over a lane type `T: auvlab_simd::Real` (`LawState::step`):
+//! [`AnsController`] runs it at `T = f64`, [`AnsLanes`] runs `T::LANES` controllers (their
+//! own parameters and states, shared settings) in the lanes of one value, each lane bit for
+//! bit the controller it was packed from. Branches on the settings are the same for every
+//! lane; branches on values (sgn, saturation, conditional integration, the networks'
+//! non-finite guards) are selects per lane.
 
 use crate::gains::{GainFormula, N2_COEFFICIENT_PROOF, StGains, n1, n2, st_gains};
 use crate::{AnsError, AnsParams};
 use auv_core::ParamVector as _;
 use auv_core::{
-    Attitude, ControlInput, ControlOutput, Controller, Mat6, Measurement, NominalModel, Reference,
-    SlidingFrame, Tau, body_state_inputs, saturate_demand,
+    Attitude, ControlInput, ControlOutput, Controller, Mat6Of, Measurement, NominalModel,
+    Reference, ReferencePoint, SlidingFrame, Tau, Vec6Of, body_state_inputs_lanes, saturate_demand,
 };
+use auvlab_simd::{Mask as _, Real};
 use rbf_network::{AdaptationLaw, Grid2Network};
 use std::sync::Arc;
 
@@ -208,14 +216,177 @@ pub struct AnsController {
     params: AnsParams,
     settings: AnsSettings,
     gains: [StGains; 6],
-    laws: [AdaptationLaw; 6],
-    m0: Mat6,
     nominal: Arc<dyn NominalModel>,
-    nets: [Grid2Network<RBF_NODES>; 6],
     /// 1 / `settings.input_scale` (a product per input instead of a division).
     inv_scale: [[f64; 2]; 6],
-    beta: [f64; 6],
+    /// Parameters, M₀, β and the networks: the one-lane state of the law.
+    law: LawState<f64>,
     last: AnsDiagnostics,
+}
+
+/// What the law needs per lane: the tuned constants (c_j, k₁ⱼ, k₂ⱼ, γ_j), M₀, and the
+/// adaptive states β_j and Ŵ_j. `T = f64` is one controller ([`AnsController`]); a wider
+/// `T` is one controller per lane ([`AnsLanes`]).
+#[derive(Debug, Clone)]
+struct LawState<T: Real> {
+    /// Sliding-surface slopes c_j (paper eq. (9)).
+    lambda: [T; 6],
+    /// k₁ⱼ (paper eq. (17), clamped).
+    k1: [T; 6],
+    /// k₂ⱼ (paper eq. (18), clamped).
+    k2: [T; 6],
+    /// Learning rates γ_j.
+    gamma: [T; 6],
+    /// M₀ of the nominal model (paper eq. (1)).
+    m0: Mat6Of<T>,
+    /// Super-twisting integral states β_j (paper eq. (14)).
+    beta: [T; 6],
+    /// The RBF networks (paper eqs. (11)–(12)).
+    nets: [Grid2Network<RBF_NODES, T>; 6],
+}
+
+/// One step's results per lane.
+struct StepOut<T: Real> {
+    tau: Vec6Of<T>,
+    rho: T,
+    saturated: T::Mask,
+    s: [T; 6],
+    f_hat: [T; 6],
+}
+
+/// G₀(ζ) of paper eq. (8) of every lane: lane i's η, ν through lane i's nominal model
+/// (`nominals[i]`, the scalar [`NominalModel::lumped_g`]), packed back.
+#[inline(always)]
+fn lumped_g_lanes<T: Real>(
+    nominals: &[Arc<dyn NominalModel>],
+    eta: &Vec6Of<T>,
+    nu: &Vec6Of<T>,
+) -> Vec6Of<T> {
+    let mut g = Vec6Of::<T>::zeros();
+    for (i, nominal) in nominals.iter().enumerate().take(T::LANES) {
+        let gi = nominal.lumped_g(&eta.map(|x| x.lane(i)), &nu.map(|x| x.lane(i)));
+        for (k, gk) in g.iter_mut().enumerate() {
+            gk.set_lane(i, gi[k]);
+        }
+    }
+    g
+}
+
+impl<T: Real> LawState<T> {
+    /// One control step of every lane (paper eqs. (9)–(20), the numbered steps of
+    /// `docs/controllers.md#the-law-step-by-step`) at the measured `eta`, `nu` against the
+    /// reference point `rp`; `nominals[i]` is lane i's nominal model (used only with
+    /// [`AnsSettings::nominal_feedforward`]). Updates β and the networks in the lanes that
+    /// did not saturate.
+    // The law is written per DOF j, indexing several parallel arrays as the equations do.
+    #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
+    fn step(
+        &mut self,
+        st: &AnsSettings,
+        inv_scale: &[[f64; 2]; 6],
+        nominals: &[Arc<dyn NominalModel>],
+        eta: &Vec6Of<T>,
+        nu: &Vec6Of<T>,
+        rp: ReferencePoint,
+    ) -> StepOut<T> {
+        let dt = st.period;
+        // 1.–3. Kinematics at the measured attitude, errors and s = ė + Ce (paper eq. (9)).
+        let att = Attitude::new_fast_lanes(eta[3], eta[4], eta[5]);
+        let frame = SlidingFrame::new_lanes(att, eta, nu, rp, self.lambda);
+        let s = *frame.s();
+        // 4. RBF estimate of the lumped term (paper eqs. (11)–(12)).
+        let mut f_hat = [T::zero(); 6];
+        let mut body_acc = [T::zero(); 6];
+        if st.rbf {
+            match st.rbf_inputs {
+                RbfInputs::BodyState => {
+                    let inputs = body_state_inputs_lanes(eta, nu);
+                    for j in 0..6 {
+                        let sc = inv_scale[j];
+                        let x = [inputs[j][0] * sc[0], inputs[j][1] * sc[1]];
+                        body_acc[j] = self.nets[j].evaluate(x[0], x[1]);
+                    }
+                    // Ĝ = J̇ν + J â (kinematics only; â from the networks).
+                    f_hat = frame.lumped_estimate(&body_acc);
+                }
+                RbfInputs::SlidingRate | RbfInputs::Errors => {
+                    let (e, e_dot, eta_dot) = (frame.e(), frame.e_dot(), &frame.rates().eta_dot);
+                    for j in 0..6 {
+                        let sc = inv_scale[j];
+                        let raw = if st.rbf_inputs == RbfInputs::SlidingRate {
+                            [s[j], eta_dot[j]]
+                        } else {
+                            [e[j], e_dot[j]]
+                        };
+                        let x = [raw[0] * sc[0], raw[1] * sc[1]];
+                        f_hat[j] = self.nets[j].evaluate(x[0], x[1]);
+                    }
+                }
+            }
+        }
+        let mut q = [T::zero(); 6];
+        let mut v = frame.reaching_acceleration();
+        for j in 0..6 {
+            // 5. Robust term Q (paper eq. (13)).
+            let k1 = self.k1[j];
+            q[j] = match st.robust {
+                RobustTerm::SuperTwisting => -k1 * n1(s[j]) + self.beta[j],
+                RobustTerm::BoundaryLayer { thickness } => {
+                    -k1 * ((s[j] / T::splat(thickness)).clamp(-1.0, 1.0) + s[j])
+                }
+            };
+            // 6. Desired earth-frame acceleration η̈_d + Cė − f̂ − Q (paper eq. (10)).
+            v[j] = v[j] - f_hat[j] - q[j];
+        }
+        if st.nominal_feedforward {
+            v -= lumped_g_lanes(nominals, eta, nu);
+        }
+        // 7. τ = M₀ J⁻¹ v (paper eq. (10) with Jᵀ M_η = M₀ J⁻¹).
+        let tau_raw = frame.demand(&self.m0, &v);
+        // 8. Direction-preserving saturation (a non-finite demand is replaced by zero).
+        let (tau, rho, saturated) = saturate_demand(&tau_raw, &st.tau_max);
+        // 9. Conditional integration (anti-windup): β and Ŵ move only on unsaturated steps,
+        // lane by lane.
+        let live = !saturated;
+        if live.any() {
+            if let RobustTerm::SuperTwisting = st.robust {
+                for j in 0..6 {
+                    let b = self.beta[j] - T::splat(dt) * self.k2[j] * n2(s[j], st.n2_coefficient);
+                    self.beta[j] = T::select(live, b, self.beta[j]);
+                }
+            }
+            if st.rbf {
+                // Ŵ̇ = −γ(σ_j h + σŴ) with σ_j = s_j, or (Jᵀs)_j for body-frame networks
+                // (then V = ½sᵀs + Σ W̃ᵀW̃/2γ gives V̇ = sᵀQ − …,
+                // docs/controllers.md#weight-adaptation).
+                let drive = match st.rbf_inputs {
+                    RbfInputs::BodyState => frame.adaptation_drive(),
+                    _ => s,
+                };
+                for j in 0..6 {
+                    // A saturated lane adapts on NaN, which leaves its weights alone.
+                    let d = T::select(live, drive[j], T::splat(f64::NAN));
+                    self.nets[j].adapt_lanes(d, dt, self.gamma[j], st.sigma, st.w_max);
+                }
+            }
+        }
+        StepOut {
+            tau,
+            rho,
+            saturated,
+            s,
+            f_hat,
+        }
+    }
+
+    /// β and the networks back to 0.
+    fn reset(&mut self) {
+        self.beta = [T::zero(); 6];
+        for n in &mut self.nets {
+            n.reset();
+        }
+    }
 }
 
 impl AnsController {
@@ -234,20 +405,26 @@ impl AnsController {
             let d = params.dof[j];
             st_gains(d.a, d.h, d.k, d.b, settings.gain_formula)
         });
-        let mut laws = [AdaptationLaw::default(); 6];
-        for (j, law) in laws.iter_mut().enumerate() {
-            *law = AdaptationLaw::new(params.dof[j].gamma, settings.sigma, settings.w_max)?;
+        for d in &params.dof {
+            // The law's checks (the adaptation itself takes γ, σ, W_max as numbers).
+            AdaptationLaw::new(d.gamma, settings.sigma, settings.w_max)?;
         }
         let net = Grid2Network::<RBF_NODES>::uniform(-1.0, 1.0, settings.rbf_width)?;
+        let law = LawState {
+            lambda: params.dof.map(|d| d.c),
+            k1: gains.map(|g| g.k1),
+            k2: gains.map(|g| g.k2),
+            gamma: params.dof.map(|d| d.gamma),
+            m0: *nominal.mass_matrix(),
+            beta: [0.0; 6],
+            nets: std::array::from_fn(|_| net.clone()),
+        };
         Ok(Self {
             params,
             gains,
-            laws,
-            m0: *nominal.mass_matrix(),
             nominal: Arc::new(nominal.clone()),
-            nets: std::array::from_fn(|_| net.clone()),
             inv_scale: settings.input_scale.map(|sc| sc.map(|v| 1.0 / v)),
-            beta: [0.0; 6],
+            law,
             last: AnsDiagnostics::default(),
             settings,
         })
@@ -275,8 +452,221 @@ impl AnsController {
 
     /// The RBF network of DOF `j`.
     pub fn network(&self, j: usize) -> &Grid2Network<RBF_NODES> {
-        &self.nets[j]
+        &self.law.nets[j]
     }
+}
+
+/// `T::LANES` ANS controllers in the lanes of one: each lane has its own parameters
+/// (c_j, the gains, γ_j), its own M₀ and nominal model and its own states β, Ŵ; the settings
+/// are shared. One [`AnsLanes::control`] is one control step of every lane, and lane i
+/// computes, bit for bit, what [`AnsController::control`] of the controller it was packed
+/// from computes on lane i's measurement (the step is the same generic code).
+///
+/// ```
+/// use auv_core::{Controller, Eta, Measurement, Nu, ReferencePoint, Tau};
+/// use auvlab_simd::{F64x4, Mask as _, Real as _};
+/// use smc_controller::{AnsController, AnsLanes, AnsParams, AnsSettings};
+///
+/// let nominal = auv_dynamics::Remus::prestero();
+/// let settings = AnsSettings::new(0.01, Tau::repeat(1e5));
+/// let one = AnsController::new(AnsParams::default(), settings, &nominal)?;
+/// let mut lanes = AnsLanes::<F64x4>::new(&[&one, &one, &one, &one])?;
+/// let rp = ReferencePoint {
+///     eta: Eta::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+///     eta_dot: Eta::zeros(),
+///     eta_ddot: Eta::zeros(),
+/// };
+/// let zero = auv_core::Vec6Of::<F64x4>::zeros();
+/// let (tau, saturated) = lanes.control(0.0, &zero, &zero, &rp);
+/// assert!(tau[0].lane(3) > 0.0 && !saturated.any());
+/// # Ok::<(), smc_controller::AnsError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct AnsLanes<T: Real> {
+    settings: AnsSettings,
+    inv_scale: [[f64; 2]; 6],
+    /// Lane i's nominal model (G₀ of the feedforward).
+    nominals: Vec<Arc<dyn NominalModel>>,
+    law: LawState<T>,
+}
+
+impl<T: Real> AnsLanes<T> {
+    /// Packs `T::LANES` controllers, lane i from `controllers[i]` with its parameters and
+    /// its current states (β, the networks' weights).
+    ///
+    /// # Errors
+    /// [`AnsError::Length`] (`controllers`) unless there are `T::LANES` controllers;
+    /// [`AnsError::Invalid`] naming the first setting (`controllers[i].settings.<field>`)
+    /// in which a controller differs from `controllers[0]` (the lanes share their settings).
+    pub fn new(controllers: &[&AnsController]) -> Result<Self, AnsError> {
+        if controllers.len() != T::LANES {
+            return Err(
+                auv_core::WrongLength::new("controllers", T::LANES, controllers.len()).into(),
+            );
+        }
+        let first = controllers[0];
+        for (i, c) in controllers.iter().enumerate().skip(1) {
+            if let Some((field, value)) = settings_difference(&first.settings, &c.settings) {
+                return Err(AnsError::invalid(
+                    format!("controllers[{i}].settings.{field}"),
+                    value,
+                    "must equal controllers[0]'s (the lanes share their settings)",
+                ));
+            }
+        }
+        let pack6 = |f: &dyn Fn(&LawState<f64>) -> [f64; 6]| -> [T; 6] {
+            std::array::from_fn(|j| T::from_fn(|i| f(&controllers[i].law)[j]))
+        };
+        let nets: Vec<&[Grid2Network<RBF_NODES>; 6]> =
+            controllers.iter().map(|c| &c.law.nets).collect();
+        let mut packed = Vec::with_capacity(6);
+        for j in 0..6 {
+            let lane_nets: Vec<&Grid2Network<RBF_NODES>> = nets.iter().map(|n| &n[j]).collect();
+            packed.push(Grid2Network::from_lanes(&lane_nets)?);
+        }
+        let nets: [Grid2Network<RBF_NODES, T>; 6] = packed
+            .try_into()
+            .unwrap_or_else(|_| unreachable!("six networks"));
+        let law = LawState {
+            lambda: pack6(&|l| l.lambda),
+            k1: pack6(&|l| l.k1),
+            k2: pack6(&|l| l.k2),
+            gamma: pack6(&|l| l.gamma),
+            m0: Mat6Of::<T>::from_fn(|r, c| T::from_fn(|i| controllers[i].law.m0[(r, c)])),
+            beta: pack6(&|l| l.beta),
+            nets,
+        };
+        Ok(Self {
+            settings: first.settings.clone(),
+            inv_scale: first.inv_scale,
+            nominals: controllers.iter().map(|c| Arc::clone(&c.nominal)).collect(),
+            law,
+        })
+    }
+
+    /// One control step of every lane at time `t`, with lane i's measured pose `eta` and
+    /// velocity `nu`, against the reference point `reference` shared by all lanes (the law
+    /// itself does not read `t`; [`AnsController::control`] reads its reference at `t`).
+    /// Returns τ (saturated) and the mask of the lanes that saturated: lane i is, bit for
+    /// bit, [`AnsController::control`] of controller i on lane i's measurement. Allocates
+    /// nothing.
+    #[inline(always)]
+    pub fn control(
+        &mut self,
+        t: f64,
+        eta: &Vec6Of<T>,
+        nu: &Vec6Of<T>,
+        reference: &ReferencePoint,
+    ) -> (Vec6Of<T>, T::Mask) {
+        let _ = t;
+        let out = self.law.step(
+            &self.settings,
+            &self.inv_scale,
+            &self.nominals,
+            eta,
+            nu,
+            *reference,
+        );
+        (out.tau, out.saturated)
+    }
+
+    /// The control period (s), the same for every lane.
+    pub fn period(&self) -> f64 {
+        self.settings.period
+    }
+
+    /// Every lane's β and networks back to 0 (as [`Controller::reset`]).
+    pub fn reset(&mut self) {
+        self.law.reset();
+    }
+
+    /// The shared settings.
+    pub fn settings(&self) -> &AnsSettings {
+        &self.settings
+    }
+
+    /// The super-twisting integral states β_j of every lane.
+    pub fn beta(&self) -> &[T; 6] {
+        &self.law.beta
+    }
+
+    /// The RBF networks of DOF `j`, one per lane.
+    pub fn network(&self, j: usize) -> &Grid2Network<RBF_NODES, T> {
+        &self.law.nets[j]
+    }
+}
+
+impl<T: Real> auv_core::LaneController<T> for AnsLanes<T> {
+    fn period(&self) -> f64 {
+        self.settings.period
+    }
+
+    #[inline(always)]
+    fn control_lanes(
+        &mut self,
+        t: f64,
+        eta: &Vec6Of<T>,
+        nu: &Vec6Of<T>,
+        reference: &ReferencePoint,
+    ) -> (Vec6Of<T>, T::Mask) {
+        self.control(t, eta, nu, reference)
+    }
+}
+
+/// The first field in which `b` differs from `a` and `b`'s value there (NaN for a field
+/// that is not a number), or `None` when they are equal.
+fn settings_difference(a: &AnsSettings, b: &AnsSettings) -> Option<(String, f64)> {
+    let flag = |x: bool| if x { 1.0 } else { 0.0 };
+    if a.period.to_bits() != b.period.to_bits() {
+        return Some(("period".into(), b.period));
+    }
+    if let Some(i) = (0..6).find(|&i| a.tau_max[i].to_bits() != b.tau_max[i].to_bits()) {
+        return Some((format!("tau_max[{i}]"), b.tau_max[i]));
+    }
+    if a.rbf != b.rbf {
+        return Some(("rbf".into(), flag(b.rbf)));
+    }
+    if a.rbf_inputs != b.rbf_inputs {
+        return Some(("rbf_inputs".into(), f64::NAN));
+    }
+    if a.rbf_width.to_bits() != b.rbf_width.to_bits() {
+        return Some(("rbf_width".into(), b.rbf_width));
+    }
+    for j in 0..6 {
+        for k in 0..2 {
+            if a.input_scale[j][k].to_bits() != b.input_scale[j][k].to_bits() {
+                return Some((format!("input_scale[{j}][{k}]"), b.input_scale[j][k]));
+            }
+        }
+    }
+    for (field, x, y) in [
+        ("sigma", a.sigma, b.sigma),
+        ("w_max", a.w_max, b.w_max),
+        ("n2_coefficient", a.n2_coefficient, b.n2_coefficient),
+    ] {
+        if x.to_bits() != y.to_bits() {
+            return Some((field.into(), y));
+        }
+    }
+    if a.gain_formula != b.gain_formula {
+        return Some(("gain_formula".into(), f64::NAN));
+    }
+    match (a.robust, b.robust) {
+        (RobustTerm::SuperTwisting, RobustTerm::SuperTwisting) => {}
+        (
+            RobustTerm::BoundaryLayer { thickness: x },
+            RobustTerm::BoundaryLayer { thickness: y },
+        ) if x.to_bits() == y.to_bits() => {}
+        (_, RobustTerm::BoundaryLayer { thickness }) => {
+            return Some(("robust.thickness".into(), thickness));
+        }
+        (_, RobustTerm::SuperTwisting) => return Some(("robust".into(), f64::NAN)),
+    }
+    if a.nominal_feedforward != b.nominal_feedforward {
+        return Some(("nominal_feedforward".into(), flag(b.nominal_feedforward)));
+    }
+    // A field this list does not know yet.
+    (a != b).then(|| ("(a setting)".into(), f64::NAN))
 }
 
 impl Controller for AnsController {
@@ -289,103 +679,28 @@ impl Controller for AnsController {
     }
 
     fn reset(&mut self) {
-        self.beta = [0.0; 6];
-        for n in &mut self.nets {
-            n.reset();
-        }
+        self.law.reset();
         self.last = AnsDiagnostics::default();
     }
 
-    // The law is written per DOF j, indexing several parallel arrays as the equations do.
-    #[allow(clippy::needless_range_loop)]
     fn control(&mut self, t: f64, m: &Measurement, reference: &dyn Reference) -> ControlOutput {
-        let st = &self.settings;
-        let dt = st.period;
-        // 1.–3. Kinematics at the measured attitude, errors and s = ė + Ce (paper eq. (9)).
-        let lambda = std::array::from_fn(|j| self.params.dof[j].c);
-        let att = Attitude::new_fast(m.eta[3], m.eta[4], m.eta[5]);
-        let frame = SlidingFrame::new(att, m, reference.at(t), lambda);
-        let s = *frame.s();
-        // 4. RBF estimate of the lumped term (paper eqs. (11)–(12)).
-        let mut f_hat = [0.0; 6];
-        let mut body_acc = [0.0; 6];
-        if st.rbf {
-            match st.rbf_inputs {
-                RbfInputs::BodyState => {
-                    let inputs = body_state_inputs(m);
-                    for j in 0..6 {
-                        let sc = self.inv_scale[j];
-                        let x = [inputs[j][0] * sc[0], inputs[j][1] * sc[1]];
-                        body_acc[j] = self.nets[j].evaluate(x[0], x[1]);
-                    }
-                    // Ĝ = J̇ν + J â (kinematics only; â from the networks).
-                    f_hat = frame.lumped_estimate(&body_acc);
-                }
-                RbfInputs::SlidingRate | RbfInputs::Errors => {
-                    let (e, e_dot, eta_dot) = (frame.e(), frame.e_dot(), &frame.rates().eta_dot);
-                    for j in 0..6 {
-                        let sc = self.inv_scale[j];
-                        let raw = if st.rbf_inputs == RbfInputs::SlidingRate {
-                            [s[j], eta_dot[j]]
-                        } else {
-                            [e[j], e_dot[j]]
-                        };
-                        let x = [raw[0] * sc[0], raw[1] * sc[1]];
-                        f_hat[j] = self.nets[j].evaluate(x[0], x[1]);
-                    }
-                }
-            }
-        }
-        let mut q = [0.0; 6];
-        let mut v = frame.reaching_acceleration();
-        for j in 0..6 {
-            // 5. Robust term Q (paper eq. (13)).
-            let k1 = self.gains[j].k1;
-            q[j] = match st.robust {
-                RobustTerm::SuperTwisting => -k1 * n1(s[j]) + self.beta[j],
-                RobustTerm::BoundaryLayer { thickness } => {
-                    -k1 * ((s[j] / thickness).clamp(-1.0, 1.0) + s[j])
-                }
-            };
-            // 6. Desired earth-frame acceleration η̈_d + Cė − f̂ − Q (paper eq. (10)).
-            v[j] = v[j] - f_hat[j] - q[j];
-        }
-        if st.nominal_feedforward {
-            v -= self.nominal.lumped_g(&m.eta, &m.nu);
-        }
-        // 7. τ = M₀ J⁻¹ v (paper eq. (10) with Jᵀ M_η = M₀ J⁻¹).
-        let tau_raw = frame.demand(&self.m0, &v);
-        // 8. Direction-preserving saturation (a non-finite demand is replaced by zero).
-        let (tau, rho, saturated) = saturate_demand(&tau_raw, &st.tau_max);
-        // 9. Conditional integration (anti-windup): β and Ŵ move only on unsaturated steps.
-        if !saturated {
-            if let RobustTerm::SuperTwisting = st.robust {
-                for j in 0..6 {
-                    self.beta[j] -= dt * self.gains[j].k2 * n2(s[j], st.n2_coefficient);
-                }
-            }
-            if st.rbf {
-                // Ŵ̇ = −γ(σ_j h + σŴ) with σ_j = s_j, or (Jᵀs)_j for body-frame networks
-                // (then V = ½sᵀs + Σ W̃ᵀW̃/2γ gives V̇ = sᵀQ − …,
-                // docs/controllers.md#weight-adaptation).
-                let drive = match st.rbf_inputs {
-                    RbfInputs::BodyState => frame.adaptation_drive(),
-                    _ => s,
-                };
-                for j in 0..6 {
-                    self.nets[j].adapt(drive[j], dt, &self.laws[j]);
-                }
-            }
-        }
+        let out = self.law.step(
+            &self.settings,
+            &self.inv_scale,
+            std::slice::from_ref(&self.nominal),
+            &m.eta,
+            &m.nu,
+            reference.at(t),
+        );
         self.last = AnsDiagnostics {
-            s,
-            f_hat,
-            beta: self.beta,
-            rho,
+            s: out.s,
+            f_hat: out.f_hat,
+            beta: self.law.beta,
+            rho: out.rho,
         };
         ControlOutput {
-            input: ControlInput::Generalized(tau),
-            saturated,
+            input: ControlInput::Generalized(out.tau),
+            saturated: out.saturated,
         }
     }
 }

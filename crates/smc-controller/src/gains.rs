@@ -1,21 +1,19 @@
 //! The super-twisting pieces of the ANS law: N₁, N₂ (paper eqs. (19)–(20)) and the gains k₁, k₂
 //! built from A, H, K, B (paper eqs. (17)–(18)).
 
-/// sgn with sgn(0) = 0 (paper eq. (46)).
+use auvlab_simd::Real;
+
+/// sgn with sgn(0) = 0 (paper eq. (46)); NaN gives 0. Generic over the lane type (`f64`,
+/// or lanes of `auvlab_simd::F64x4`): the branches are selects per lane.
 #[inline(always)]
-pub fn sgn(s: f64) -> f64 {
-    if s > 0.0 {
-        1.0
-    } else if s < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
+pub fn sgn<T: Real>(s: T) -> T {
+    let neg = T::select(s.lt(T::zero()), T::splat(-1.0), T::zero());
+    T::select(s.gt(T::zero()), T::one(), neg)
 }
 
 /// N₁(s) = |s|^½ sgn(s) + s, paper eq. (19).
 #[inline(always)]
-pub fn n1(s: f64) -> f64 {
+pub fn n1<T: Real>(s: T) -> T {
     s.abs().sqrt() * sgn(s) + s
 }
 
@@ -25,8 +23,8 @@ pub fn n1(s: f64) -> f64 {
 /// κ = 3/2 (`docs/controllers.md#the-super-twisting-term`, resolution A3). [`N2_COEFFICIENT_PROOF`]
 /// is our default.
 #[inline(always)]
-pub fn n2(s: f64, kappa: f64) -> f64 {
-    0.5 * sgn(s) + kappa * s.abs().sqrt() * sgn(s) + s
+pub fn n2<T: Real>(s: T, kappa: f64) -> T {
+    T::splat(0.5) * sgn(s) + T::splat(kappa) * s.abs().sqrt() * sgn(s) + s
 }
 
 /// κ = 3/2: the coefficient of N₂ for which N₂ = N₁′·N₁ (paper eq. (45)).

@@ -55,7 +55,9 @@ mod error;
 pub mod gains;
 pub mod params;
 
-pub use ans::{AnsController, AnsDiagnostics, AnsSettings, RBF_NODES, RbfInputs, RobustTerm};
+pub use ans::{
+    AnsController, AnsDiagnostics, AnsLanes, AnsSettings, RBF_NODES, RbfInputs, RobustTerm,
+};
 pub use error::{AnsError, Error, Result};
 pub use gains::{GainFormula, StGains, n1, n2, st_gains};
 pub use params::{AnsParams, DofParams, N_PARAMS};

@@ -7,6 +7,8 @@ use crate::{DynamicsError, RemusParams};
 use auv_core::kinematics::skew;
 use auv_core::{ActuatorCommand, ControlInput, InputLimits};
 use auv_core::{Environment, Mat3, Mat6, Nu, Tau, Vec3};
+use auvlab_simd::Real;
+use nalgebra::{Matrix3, SVector, Vector3};
 use symmetric::SymmetricKernel;
 
 /// Prestero's REMUS 100 model, ready to evaluate.
@@ -170,11 +172,12 @@ impl Remus {
     /// Restoring forces on the right-hand side, −g(η), from the body-frame unit vector of
     /// gravity ĝ_b = Rᵀ e_z = (−sθ, cθ sφ, cθ cφ): force (W − B) ĝ_b, moment (W r_g − B r_b) × ĝ_b
     /// (Prestero's X_HS … N_HS; Fossen 2011, eq. 4.6).
+    /// Generic over the lane type (`f64`, or four runs in `auvlab_simd::F64x4`).
     #[inline(always)]
-    pub fn restoring(&self, gb: &Vec3) -> Tau {
-        let f = gb * (self.params.weight - self.params.buoyancy);
-        let mo = self.restoring_lever.cross(gb);
-        Tau::new(f.x, f.y, f.z, mo.x, mo.y, mo.z)
+    pub fn restoring<T: Real>(&self, gb: &Vector3<T>) -> SVector<T, 6> {
+        let f = gb * T::splat(self.params.weight - self.params.buoyancy);
+        let mo = self.restoring_lever.map(T::splat).cross(gb);
+        SVector::<T, 6>::new(f.x, f.y, f.z, mo.x, mo.y, mo.z)
     }
 
     /// Rigid-body Coriolis and centripetal forces on the right-hand side, −C_RB(ν)ν
@@ -325,6 +328,20 @@ impl Remus {
         }
     }
 
+    /// ν̇ for a state-independent force `total` (control + external, summed) through the fused
+    /// kernel of a laterally symmetric vehicle, `None` for a vehicle without one: the branch
+    /// of the dispatcher that the closed loop's held steps take, generic over the lane type
+    /// (`f64`, or four runs in `auvlab_simd::F64x4`; the same operations in each lane).
+    /// `has_current` says whether `env` has a current or a current rate (the batched loop
+    /// shares the current between its lanes and decides once).
+    #[inline(always)]
+    pub(crate) fn fused(&self) -> Option<Fused<'_>> {
+        self.symmetric.as_ref().map(|kernel| Fused {
+            model: self,
+            kernel,
+        })
+    }
+
     /// The same body accelerations as [`Remus::body_acceleration`], always through the
     /// explicit force sums (the general path that a current takes). For tests and for
     /// readers: it is the model as written in `docs/model.md`.
@@ -352,6 +369,38 @@ impl Remus {
     #[inline]
     pub fn free_forces(&self, nu: &Nu, gb: &Vec3) -> Tau {
         self.restoring(gb) + self.rigid_body_coriolis(nu) + self.hydrodynamic(nu)
+    }
+}
+
+/// The fused kernel of a laterally symmetric vehicle, with its vehicle ([`Remus::fused`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fused<'a> {
+    model: &'a Remus,
+    kernel: &'a SymmetricKernel,
+}
+
+impl Fused<'_> {
+    /// ν̇ for a state-independent force `total` (control + external, summed): the branch of
+    /// the dispatcher that the closed loop's held steps take, generic over the lane type
+    /// (`f64`, or four runs in `auvlab_simd::F64x4`; the same operations in each lane).
+    /// `has_current` says whether `env` has a current or a current rate (the batched loop
+    /// shares the current between its lanes and decides once).
+    #[inline(always)]
+    pub(crate) fn forced_acceleration<T: Real>(
+        &self,
+        nu: &SVector<T, 6>,
+        rot: &Matrix3<T>,
+        total: &SVector<T, 6>,
+        env: &Environment<T>,
+        has_current: bool,
+    ) -> SVector<T, 6> {
+        if has_current {
+            self.kernel
+                .current_acceleration(self.model, nu, rot, total, env)
+        } else {
+            let gb = Vector3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
+            self.kernel.acceleration(self.model, nu, &gb, total) + env.acceleration
+        }
     }
 }
 
@@ -392,27 +441,31 @@ impl Forcing<'_> {
 
 /// The ocean current of `env` seen from the body (Fossen 2011, §10.3): the relative
 /// velocity ν_r = ν − [ν_c; 0] with ν_c = Rᵀ v_c, the body-frame current rate
-/// ν̇_c = Rᵀ v̇_c − ω × ν_c, and ω × ν_c itself.
+/// ν̇_c = Rᵀ v̇_c − ω × ν_c, and ω × ν_c itself. Generic over the lane type.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BodyCurrent {
+pub struct BodyCurrent<T: Real = f64> {
     /// ν_r = ν − [ν_c; 0].
-    pub nu_r: Nu,
+    pub nu_r: SVector<T, 6>,
     /// ν̇_c = Rᵀ v̇_c − ω × ν_c.
-    pub nuc_dot: Vec3,
+    pub nuc_dot: Vector3<T>,
     /// ω × ν_c.
-    pub w_cross_nuc: Vec3,
+    pub w_cross_nuc: Vector3<T>,
 }
 
 /// [`BodyCurrent`] for body velocity `nu`, attitude `rot` (body → NED) and the current and
 /// current rate of `env`.
 #[inline(always)]
-pub fn body_current(nu: &Nu, rot: &Mat3, env: &Environment) -> BodyCurrent {
-    let w = Vec3::new(nu[3], nu[4], nu[5]);
+pub fn body_current<T: Real>(
+    nu: &SVector<T, 6>,
+    rot: &Matrix3<T>,
+    env: &Environment<T>,
+) -> BodyCurrent<T> {
+    let w = Vector3::new(nu[3], nu[4], nu[5]);
     let rt = rot.transpose();
     let nuc = rt * env.current;
     let w_cross_nuc = w.cross(&nuc);
     BodyCurrent {
-        nu_r: Nu::new(
+        nu_r: SVector::<T, 6>::new(
             nu[0] - nuc.x,
             nu[1] - nuc.y,
             nu[2] - nuc.z,

@@ -7,8 +7,9 @@
 
 use super::{BodyCurrent, Remus, body_current};
 use crate::RemusParams;
-use auv_core::{Environment, Mat3, Mat6, Nu, Tau, Vec3};
-use nalgebra::Matrix3;
+use auv_core::{Environment, Mat6};
+use auvlab_simd::Real;
+use nalgebra::{Matrix3, SVector, Vector3};
 
 /// Prestero's force sums regrouped for a vehicle with x_g = y_g = 0 and no products of
 /// inertia (every torpedo-shaped AUV, REMUS among them): the rigid-body Coriolis terms merge
@@ -89,61 +90,72 @@ impl SymmetricKernel {
 
     /// ν̇ at zero current: Prestero's sums as he writes them (section 7a of his parameter
     /// notes) at velocity `nu` with every state-independent force in `tau`, then the two
-    /// 3×3 blocks of M_s⁻¹. `env.acceleration` is the caller's to add.
+    /// 3×3 blocks of M_s⁻¹. `env.acceleration` is the caller's to add. Generic over the lane
+    /// type (`f64`, or four runs in `auvlab_simd::F64x4`: the same operations in each lane).
     #[inline(always)]
-    pub(super) fn acceleration(&self, model: &Remus, nu: &Nu, gb: &Vec3, tau: &Tau) -> Nu {
+    pub(super) fn acceleration<T: Real>(
+        &self,
+        model: &Remus,
+        nu: &SVector<T, 6>,
+        gb: &Vector3<T>,
+        tau: &SVector<T, 6>,
+    ) -> SVector<T, 6> {
         let p = &model.params;
         let c = &self.c;
+        let k = T::splat;
         let (u, v, w, pp, q, r) = (nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]);
         let hs = model.restoring(gb);
         let x = hs[0]
-            + p.xuu * u.abs() * u
-            + c.x_wq * w * q
-            + p.xqq * q * q
-            + c.x_vr * v * r
-            + p.xrr * r * r
-            + c.x_pr * pp * r
+            + k(p.xuu) * u.abs() * u
+            + k(c.x_wq) * w * q
+            + k(p.xqq) * q * q
+            + k(c.x_vr) * v * r
+            + k(p.xrr) * r * r
+            + k(c.x_pr) * pp * r
             + tau[0];
         let y = hs[1]
-            + p.yvv * v.abs() * v
-            + p.yrr * r.abs() * r
-            + p.yuv * u * v
-            + c.y_wp * w * pp
-            + c.y_ur * u * r
-            + p.ypq * pp * q
-            + c.y_qr * q * r
+            + k(p.yvv) * v.abs() * v
+            + k(p.yrr) * r.abs() * r
+            + k(p.yuv) * u * v
+            + k(c.y_wp) * w * pp
+            + k(c.y_ur) * u * r
+            + k(p.ypq) * pp * q
+            + k(c.y_qr) * q * r
             + tau[1];
         let z = hs[2]
-            + p.zww * w.abs() * w
-            + p.zqq * q.abs() * q
-            + p.zuw * u * w
-            + c.z_uq * u * q
-            + c.z_vp * v * pp
-            + p.zrp * r * pp
-            + c.z_pp_qq * (pp * pp + q * q)
+            + k(p.zww) * w.abs() * w
+            + k(p.zqq) * q.abs() * q
+            + k(p.zuw) * u * w
+            + k(c.z_uq) * u * q
+            + k(c.z_vp) * v * pp
+            + k(p.zrp) * r * pp
+            + k(c.z_pp_qq) * (pp * pp + q * q)
             + tau[2];
-        let kk =
-            hs[3] + p.kpp * pp.abs() * pp + c.k_qr * q * r + c.k_wp_ur * (w * pp - u * r) + tau[3];
+        let kk = hs[3]
+            + k(p.kpp) * pp.abs() * pp
+            + k(c.k_qr) * q * r
+            + k(c.k_wp_ur) * (w * pp - u * r)
+            + tau[3];
         let mm = hs[4]
-            + p.mww * w.abs() * w
-            + p.mqq * q.abs() * q
-            + p.muq * u * q
-            + p.mvp * v * pp
-            + c.m_rp * r * pp
-            + c.m_vr_wq * (v * r - w * q)
-            + p.muw * u * w
+            + k(p.mww) * w.abs() * w
+            + k(p.mqq) * q.abs() * q
+            + k(p.muq) * u * q
+            + k(p.mvp) * v * pp
+            + k(c.m_rp) * r * pp
+            + k(c.m_vr_wq) * (v * r - w * q)
+            + k(p.muw) * u * w
             + tau[4];
         let nn = hs[5]
-            + p.nvv * v.abs() * v
-            + p.nrr * r.abs() * r
-            + p.nuv * u * v
-            + p.nur * u * r
-            + p.nwp * w * pp
-            + c.n_pq * pp * q
+            + k(p.nvv) * v.abs() * v
+            + k(p.nrr) * r.abs() * r
+            + k(p.nuv) * u * v
+            + k(p.nur) * u * r
+            + k(p.nwp) * w * pp
+            + k(c.n_pq) * pp * q
             + tau[5];
-        let lon = self.lon_inv * Vec3::new(x, z, mm);
-        let lat = self.lat_inv * Vec3::new(y, kk, nn);
-        Nu::new(lon.x, lat.x, lon.y, lat.y, lon.z, lat.z)
+        let lon = self.lon_inv.map(T::splat) * Vector3::new(x, z, mm);
+        let lat = self.lat_inv.map(T::splat) * Vector3::new(y, kk, nn);
+        SVector::<T, 6>::new(lon.x, lat.x, lon.y, lat.y, lon.z, lat.z)
     }
 
     /// ν̇ under a current, `env.acceleration` included (`tau` = every state-independent
@@ -152,17 +164,19 @@ impl SymmetricKernel {
     /// for a given ω, C_RB(ν)ν − C_RB(ν_r)ν_r = [m ω × ν_c; m r_g × (ω × ν_c)], which is added
     /// back with the added-mass term M_A ν̇_c (ν̇_c = Rᵀ v̇_c − ω × ν_c, only its linear part
     /// is non-zero). Equal to [`Remus::body_acceleration_explicit`] to rounding (tested).
+    /// Generic over the lane type, as [`SymmetricKernel::acceleration`].
     #[inline(always)]
-    pub(super) fn current_acceleration(
+    pub(super) fn current_acceleration<T: Real>(
         &self,
         model: &Remus,
-        nu: &Nu,
-        rot: &Mat3,
-        tau: &Tau,
-        env: &Environment,
-    ) -> Nu {
+        nu: &SVector<T, 6>,
+        rot: &Matrix3<T>,
+        tau: &SVector<T, 6>,
+        env: &Environment<T>,
+    ) -> SVector<T, 6> {
         let p = &model.params;
-        let gb = Vec3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
+        let k = T::splat;
+        let gb = Vector3::new(rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]);
         let BodyCurrent {
             nu_r,
             nuc_dot,
@@ -171,17 +185,17 @@ impl SymmetricKernel {
         let m = p.mass;
         // −C_RB(ν)ν + C_RB(ν_r)ν_r: force −m ω×ν_c, moment −m r_g×(ω×ν_c), r_g = (0, 0, z_g).
         let zg = p.zg;
-        let f = -wxc * m;
-        let mo = Vec3::new(zg * wxc.y, -zg * wxc.x, 0.0) * m;
+        let f = -wxc * k(m);
+        let mo = Vector3::new(k(zg) * wxc.y, k(-zg) * wxc.x, T::zero()) * k(m);
         // M_A [ν̇_c; 0] with Prestero's added-mass pattern (see `Remus::new`).
         let (a, b, c) = (nuc_dot.x, nuc_dot.y, nuc_dot.z);
-        let extra = Tau::new(
-            f.x - p.xudot * a,
-            f.y - p.yvdot * b,
-            f.z - p.zwdot * c,
+        let extra = SVector::<T, 6>::new(
+            f.x - k(p.xudot) * a,
+            f.y - k(p.yvdot) * b,
+            f.z - k(p.zwdot) * c,
             mo.x,
-            mo.y - p.mwdot * c,
-            -p.nvdot * b,
+            mo.y - k(p.mwdot) * c,
+            k(-p.nvdot) * b,
         );
         self.acceleration(model, &nu_r, &gb, &(tau + extra)) + env.acceleration
     }
@@ -192,6 +206,7 @@ mod tests {
     use super::*;
     use crate::kinematics::rotation_zyx;
     use auv_core::ControlInput;
+    use auv_core::{Mat3, Nu, Tau, Vec3};
     use auvlab_fastmath::accuracy::Sampler;
     use proptest::prelude::*;
 
