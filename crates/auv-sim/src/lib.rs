@@ -13,6 +13,8 @@
 //!   the quaternion form, zero-order hold, failure envelope and penalty
 //!   ([`run_closed_loop`]), and the bound-aware variant that stops at a partial cost
 //!   ([`run_closed_loop_bounded`]);
+//! * [`lanes`]: several runs of one case at once in the lanes of a lane type
+//!   ([`run_closed_loop_lanes`]), each lane bit for bit its one-run result;
 //! * [`testing`]: support for controller tests (a set-point [`testing::Hold`], the
 //!   tracking check [`testing::assert_tracks`]).
 //!
@@ -44,6 +46,7 @@
 
 pub mod closed_loop;
 mod error;
+pub mod lanes;
 pub mod metrics;
 pub mod reference;
 pub mod testing;
@@ -54,5 +57,6 @@ pub use closed_loop::{
     run_closed_loop_bounded,
 };
 pub use error::{Error, Result, SimError};
+pub use lanes::{LaneCase, run_closed_loop_lanes};
 pub use metrics::{Metrics, MetricsAccumulator, MpMode};
 pub use reference::{PaperCase1, Prefilter, Spiral, StraightLine, Trajectory};
