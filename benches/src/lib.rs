@@ -61,3 +61,32 @@ where
         .metrics
         .cost
 }
+
+/// `n` encoded candidates of `space` (row-major), each the hand-set values' encoding moved
+/// by up to ±`spread` of its coordinate's range, clipped into the box; seeded by `seed`
+/// (a fixed, portable sequence).
+pub fn population_near_defaults(
+    space: &experiments::TunableSpace,
+    n: usize,
+    spread: f64,
+    seed: u64,
+) -> Vec<f64> {
+    let start = space.encode(&space.hand_set).expect("hand-set values encode");
+    let bounds = space.encoded_bounds();
+    let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    let mut unit = move || {
+        // xorshift64*: enough for a bench population.
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut xs = Vec::with_capacity(n * start.len());
+    for _ in 0..n {
+        for (x, (lo, hi)) in start.iter().zip(&bounds) {
+            let v = x + spread * (hi - lo) * (2.0 * unit() - 1.0);
+            xs.push(v.clamp(*lo, *hi));
+        }
+    }
+    xs
+}

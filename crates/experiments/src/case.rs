@@ -15,7 +15,10 @@ use crate::controllers::{ControllerKind, ControllerParams};
 use crate::{ExperimentError, Protocol, Trajectory};
 use auv_core::{Controller, NoDisturbance, Tau};
 use auv_dynamics::Remus;
+use auv_sim::{LaneCase, run_closed_loop_lanes};
+use auvlab_simd::F64x4;
 use disturbances::{DisturbanceConfig, DisturbanceSet, Preset};
+use smc_controller::AnsLanes;
 
 /// Extra horizon (s) of the pre-sampled disturbance processes beyond the run's duration.
 const DISTURBANCE_MARGIN_S: f64 = 1.0;
@@ -248,6 +251,19 @@ impl Case {
         .map_err(Into::into)
     }
 
+    /// Runs the four ANS controllers of `lanes` through the case at once, lane `i` stopping
+    /// at `bounds[i]` (`None`: no bound): `auv_sim::run_closed_loop_lanes`, each lane's result
+    /// bit for bit [`Case::run_bounded`]'s (or [`Case::run`]'s without a bound) for that
+    /// lane's controller. The batch runs in an AVX2 build on CPUs that have it
+    /// (`auvlab_simd::avx2_dispatch!`); the results do not depend on it.
+    pub fn run_ans_lanes(
+        &self,
+        lanes: &mut AnsLanes<F64x4>,
+        bounds: &[Option<CostBound>],
+    ) -> Result<Vec<BoundedRun>, ExperimentError> {
+        run_ans_lanes(self, lanes, bounds).map_err(Into::into)
+    }
+
     /// Builds controller `name` with `params` and runs it through the case (no observer).
     pub fn evaluate(
         &self,
@@ -265,6 +281,47 @@ impl Case {
     pub fn evaluate_params(&self, params: &ControllerParams) -> Result<RunResult, ExperimentError> {
         let mut c = self.controller_with(params)?;
         self.run(c.as_mut(), &mut ())
+    }
+}
+
+auvlab_simd::avx2_dispatch! {
+    /// [`Case::run_ans_lanes`], in the AVX2 build where the CPU has AVX2.
+    fn run_ans_lanes(
+        case: &Case,
+        lanes: &mut AnsLanes<F64x4>,
+        bounds: &[Option<CostBound>],
+    ) -> Result<Vec<BoundedRun>, auv_sim::SimError> => run_ans_lanes_avx2, run_ans_lanes_portable;
+}
+
+/// The portable body of [`run_ans_lanes`]: everything it calls inlines into it, so the AVX2
+/// build compiles the whole batched step with AVX2.
+#[inline(always)]
+fn run_ans_lanes_portable(
+    case: &Case,
+    lanes: &mut AnsLanes<F64x4>,
+    bounds: &[Option<CostBound>],
+) -> Result<Vec<BoundedRun>, auv_sim::SimError> {
+    match &case.disturbance {
+        None => run_closed_loop_lanes(
+            &LaneCase {
+                plant: &case.plant,
+                disturbance: &NoDisturbance,
+                reference: &case.reference,
+                settings: &case.settings,
+            },
+            lanes,
+            bounds,
+        ),
+        Some(d) => run_closed_loop_lanes(
+            &LaneCase {
+                plant: &case.plant,
+                disturbance: d,
+                reference: &case.reference,
+                settings: &case.settings,
+            },
+            lanes,
+            bounds,
+        ),
     }
 }
 

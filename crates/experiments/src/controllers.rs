@@ -278,10 +278,7 @@ impl ControllerParams {
     ) -> Result<Box<dyn Controller>, ExperimentError> {
         let kind = self.kind();
         Ok(match self {
-            Self::Ans(p) => Box::new(
-                AnsController::new(*p, AnsSettings::new(step, tau_max), nominal)
-                    .map_err(|e| rejected(kind, e))?,
-            ),
+            Self::Ans(p) => Box::new(ans_controller(p, nominal, step, tau_max)?),
             Self::Anfsga(p) => Box::new(
                 AnfsgaController::new(*p, AnfsgaSettings::new(step, tau_max), nominal)
                     .map_err(|e| rejected(kind, e))?,
@@ -305,6 +302,18 @@ impl ControllerParams {
             )?),
         })
     }
+}
+
+/// The ANS controller of `params` as [`ControllerParams::build`] builds it (the concrete type,
+/// for the lane-batched evaluation of a tuning population).
+pub(crate) fn ans_controller(
+    params: &AnsParams,
+    nominal: &Remus,
+    step: f64,
+    tau_max: Tau,
+) -> Result<AnsController, ExperimentError> {
+    AnsController::new(*params, AnsSettings::new(step, tau_max), nominal)
+        .map_err(|e| rejected(ControllerKind::Ans, e))
 }
 
 /// The complete parameter table controller `name` runs with, given the (possibly partial or

@@ -19,14 +19,17 @@
 use crate::ExperimentError;
 use crate::case::Case;
 use crate::closed_loop::{BoundedRun, CostBound, FAIL_COST_SCALE, RunResult, check_run};
-use crate::controllers::{ControllerParams, TunableSpace};
+use crate::controllers::{ControllerKind, ControllerParams, TunableSpace, ans_controller};
+use auvlab_simd::{F64x4, Real as _};
 use metaheuristics::study::{Algorithm, AlgorithmConfig};
 use metaheuristics::{
     BestSoFar, Bounds, Budget, Checkpoint, Control, Evaluated, Evaluation, Executor,
     IterationRecord, OptResult, Problem, Solver, Termination,
 };
+use rayon::prelude::*;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
+use smc_controller::{AnsController, AnsLanes};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The cost of a candidate the controller refuses to build (cannot happen for a decoded
@@ -39,11 +42,17 @@ pub const REJECTED_COST: f64 = 2.0 * FAIL_COST_SCALE;
 /// It evaluates with a bound ([`Problem::cost_bounded`]): the cases are run one after the
 /// other, each stopping as soon as the mean's lower bound reaches the bound
 /// ([`CostBound`]), and the candidate then costs "at least" that lower bound.
+///
+/// An ANS population is evaluated in lanes ([`Case::run_ans_lanes`]): four candidates' runs of
+/// one case at once, each lane bit for bit the candidate's own run, so every cost, every
+/// "at least" and every counter equal the one-run evaluation's ([`TuningProblem::with_lanes`]
+/// switches it off, for comparisons).
 pub struct TuningProblem<'a> {
     cases: &'a [Case],
     space: TunableSpace,
     bounds: Bounds,
     counts: Counters,
+    lanes: bool,
 }
 
 /// Work counters of a [`TuningProblem`] (relaxed atomics: evaluations run in parallel).
@@ -84,7 +93,15 @@ impl<'a> TuningProblem<'a> {
             space,
             bounds,
             counts: Counters::default(),
+            lanes: true,
         })
+    }
+
+    /// The same problem with the lane-batched evaluation of ANS populations on (`true`, the
+    /// default) or off. The costs are the same either way (tested); only the time differs.
+    pub fn with_lanes(mut self, on: bool) -> Self {
+        self.lanes = on;
+        self
     }
 
     /// What this problem has simulated so far.
@@ -166,9 +183,262 @@ impl<'a> TuningProblem<'a> {
     }
 }
 
+/// One candidate's progress through the cases of a lane-batched evaluation.
+struct Candidate {
+    /// The candidate's bound (`None`: exact evaluation).
+    bound: Option<f64>,
+    /// Its controller on each case.
+    controllers: Vec<AnsController>,
+    /// The sum of the costs of its completed runs, in case order (bounded candidates).
+    prefix: f64,
+    /// The next case a bounded candidate runs (its cases run one per round, in order).
+    next: usize,
+    /// Its run on each case, as they complete.
+    runs: Vec<Option<RunResult>>,
+    /// Its result, once known before the last case.
+    result: Option<Evaluated>,
+}
+
+/// One unit of work of a round of [`TuningProblem::evaluate_in_lanes`]: four candidates on
+/// a case in the lanes of one batch, or one candidate on its own (a case's last one to
+/// three: a batch that is not full costs as much as a full one).
+enum LaneTask {
+    Lanes { case: usize, members: [usize; 4] },
+    One { case: usize, member: usize },
+}
+
+impl TuningProblem<'_> {
+    /// The population `xs` (rows) evaluated in lanes with `bounds` (one per row; `None`:
+    /// exact), or `None` when the lanes do not apply (not ANS, or switched off).
+    ///
+    /// The same evaluation as [`Problem::cost_bounded`] row by row (and [`Problem::cost`]
+    /// for an infinite bound), reorganised into rounds: every candidate's controllers are
+    /// built and checked first (a rejected candidate costs [`REJECTED_COST`]). The first
+    /// round runs every case of every exact candidate, and the first case of every bounded
+    /// one; each later round runs the next case of each bounded candidate still undecided
+    /// (a bounded candidate's cases run in order, because each run's bound depends on the
+    /// costs before it: [`CostBound`] of its bound, the prefix of its earlier runs and the
+    /// number of cases; a lane that reaches its bound decides its candidate, "at least").
+    /// Within a round the runs of a case go four to a batch, and the last one to three run
+    /// one by one ([`Case::run`], [`Case::run_bounded`], the same bits); a round's tasks run
+    /// in parallel when `parallel`, and their results go to their candidates in task order,
+    /// so nothing depends on the thread count. An exact candidate's mean is taken in case
+    /// order, as [`Problem::cost`] takes it.
+    fn evaluate_in_lanes(
+        &self,
+        xs: &[f64],
+        bounds: &[Option<f64>],
+        parallel: bool,
+    ) -> Option<Vec<Evaluated>> {
+        if !self.lanes || self.space.kind != ControllerKind::Ans {
+            return None;
+        }
+        let d = self.bounds.dim();
+        let n_cases = self.cases.len();
+        let divisor = n_cases as f64;
+        let mut candidates: Vec<Candidate> = xs
+            .chunks_exact(d)
+            .zip(bounds)
+            .map(|(x, &bound)| {
+                let mut c = Candidate {
+                    bound,
+                    controllers: Vec::with_capacity(n_cases),
+                    prefix: 0.0,
+                    next: 0,
+                    runs: vec![None; n_cases],
+                    result: None,
+                };
+                let built = match self.space.decode(x) {
+                    Ok(ControllerParams::Ans(p)) => self.cases.iter().try_for_each(|case| {
+                        let ctrl = ans_controller(
+                            &p,
+                            &case.nominal,
+                            case.settings.control_period(),
+                            case.tau_max,
+                        )
+                        .ok()
+                        .filter(|ctrl| check_run(ctrl, &case.settings).is_ok())
+                        .ok_or(())?;
+                        c.controllers.push(ctrl);
+                        Ok(())
+                    }),
+                    _ => Err(()),
+                };
+                if built.is_err() {
+                    c.result = Some(Evaluated::Exact(REJECTED_COST));
+                }
+                c
+            })
+            .collect();
+        for round in 0.. {
+            // Who runs which case this round, case by case in candidate order.
+            let mut wanted: Vec<Vec<usize>> = vec![Vec::new(); n_cases];
+            for (i, c) in candidates.iter_mut().enumerate() {
+                if c.result.is_some() {
+                    continue;
+                }
+                match c.bound {
+                    None if round == 0 => wanted.iter_mut().for_each(|w| w.push(i)),
+                    None => {}
+                    // Every case run: its mean, below.
+                    Some(_) if c.next == n_cases => {}
+                    Some(b) => {
+                        // The runs still to come cost at least 0 (as in `cost_with_bound`).
+                        if let Some(v) = CostBound::new(b, c.prefix, divisor).reached(0.0) {
+                            c.result = Some(Evaluated::AtLeast(v));
+                        } else {
+                            wanted[c.next].push(i);
+                        }
+                    }
+                }
+            }
+            let mut tasks = Vec::new();
+            let mut singles = Vec::new();
+            for (case, members) in wanted.iter().enumerate() {
+                let mut groups = members.chunks_exact(F64x4::LANES);
+                for g in groups.by_ref() {
+                    let members = [g[0], g[1], g[2], g[3]];
+                    tasks.push(LaneTask::Lanes { case, members });
+                }
+                for &member in groups.remainder() {
+                    singles.push(LaneTask::One { case, member });
+                }
+            }
+            tasks.append(&mut singles);
+            if tasks.is_empty() {
+                break;
+            }
+            let rule = |c: &Candidate| c.bound.map(|b| CostBound::new(b, c.prefix, divisor));
+            let run_task = |task: &LaneTask| -> Vec<Option<BoundedRun>> {
+                match *task {
+                    LaneTask::Lanes { case, members } => {
+                        let ctrls = members.map(|i| &candidates[i].controllers[case]);
+                        let lane_bounds = members.map(|i| rule(&candidates[i]));
+                        match AnsLanes::<F64x4>::new(&ctrls) {
+                            Ok(mut lanes) => match self.cases[case]
+                                .run_ans_lanes(&mut lanes, &lane_bounds)
+                            {
+                                Ok(runs) => runs.into_iter().map(Some).collect(),
+                                Err(_) => vec![None; F64x4::LANES],
+                            },
+                            Err(_) => vec![None; F64x4::LANES],
+                        }
+                    }
+                    LaneTask::One { case, member } => {
+                        let c = &candidates[member];
+                        let mut ctrl = c.controllers[case].clone();
+                        let run = match rule(c) {
+                            Some(b) => self.cases[case].run_bounded(&mut ctrl, &b),
+                            None => self.cases[case]
+                                .run(&mut ctrl, &mut ())
+                                .map(BoundedRun::Complete),
+                        };
+                        vec![run.ok()]
+                    }
+                }
+            };
+            let outcomes: Vec<Vec<Option<BoundedRun>>> = if parallel && tasks.len() > 1 {
+                tasks.par_iter().map(run_task).collect()
+            } else {
+                tasks.iter().map(run_task).collect()
+            };
+            for (task, outcome) in tasks.iter().zip(outcomes) {
+                let (case, members): (usize, &[usize]) = match task {
+                    LaneTask::Lanes { case, members } => (*case, members),
+                    LaneTask::One { case, member } => (*case, std::slice::from_ref(member)),
+                };
+                for (&i, run) in members.iter().zip(outcome) {
+                    let c = &mut candidates[i];
+                    match run {
+                        Some(BoundedRun::Complete(r)) => {
+                            self.count(r.steps, false);
+                            if c.bound.is_some() {
+                                c.prefix += r.cost();
+                                c.next += 1;
+                            }
+                            c.runs[case] = Some(r);
+                        }
+                        Some(BoundedRun::Stopped {
+                            lower_bound, steps, ..
+                        }) => {
+                            self.count(steps, true);
+                            c.result = Some(Evaluated::AtLeast(lower_bound));
+                        }
+                        // Cannot happen for checked runs; the exact path's answer to an error.
+                        None => c.result = Some(Evaluated::Exact(REJECTED_COST)),
+                    }
+                }
+            }
+        }
+        Some(
+            candidates
+                .into_iter()
+                .map(|c| {
+                    c.result.unwrap_or_else(|| {
+                        let runs: Vec<RunResult> = c.runs.into_iter().flatten().collect();
+                        Evaluated::Exact(mean_cost(&runs))
+                    })
+                })
+                .collect(),
+        )
+    }
+}
+
 impl Problem for TuningProblem<'_> {
     fn bounds(&self) -> &Bounds {
         &self.bounds
+    }
+
+    fn cost_batch(&self, xs: &[f64], out: &mut [f64], parallel: bool) {
+        let exact = vec![None; out.len()];
+        match self.evaluate_in_lanes(xs, &exact, parallel) {
+            Some(r) => {
+                for (o, r) in out.iter_mut().zip(r) {
+                    *o = r.value();
+                }
+            }
+            None => {
+                let d = self.bounds.dim();
+                if parallel && out.len() > 1 {
+                    xs.par_chunks_exact(d)
+                        .zip(out.par_iter_mut())
+                        .for_each(|(x, o)| *o = self.cost(x));
+                } else {
+                    for (x, o) in xs.chunks_exact(d).zip(out.iter_mut()) {
+                        *o = self.cost(x);
+                    }
+                }
+            }
+        }
+    }
+
+    fn cost_batch_bounded(
+        &self,
+        xs: &[f64],
+        bounds: &[f64],
+        out: &mut [Evaluated],
+        parallel: bool,
+    ) {
+        let finite: Vec<Option<f64>> = bounds
+            .iter()
+            .map(|&b| (b < f64::INFINITY).then_some(b))
+            .collect();
+        match self.evaluate_in_lanes(xs, &finite, parallel) {
+            Some(r) => out.copy_from_slice(&r),
+            None => {
+                let d = self.bounds.dim();
+                if parallel && out.len() > 1 {
+                    xs.par_chunks_exact(d)
+                        .zip(bounds.par_iter())
+                        .zip(out.par_iter_mut())
+                        .for_each(|((x, &b), o)| *o = self.cost_bounded(x, b));
+                } else {
+                    for ((x, &b), o) in xs.chunks_exact(d).zip(bounds).zip(out.iter_mut()) {
+                        *o = self.cost_bounded(x, b);
+                    }
+                }
+            }
+        }
     }
 
     fn cost(&self, x: &[f64]) -> f64 {

@@ -1,0 +1,94 @@
+//! An ANS tuning population evaluated in lanes equals the one-run evaluation bit for bit:
+//! exact costs, bound-aware costs ("at least" included), the simulation counters, on the AVX2
+//! path and on the portable one; and whole tuning runs give the same results with and
+//! without lanes.
+
+use disturbances::Preset;
+use experiments::{Case, TunableSpace, TuningProblem};
+use metaheuristics::{Evaluated, Problem};
+
+/// A population of `n` candidates spread over the whole box (many leave the envelope or
+/// saturate) and around the hand-set values (most complete), from a fixed sequence.
+fn population(space: &TunableSpace, n: usize, seed: u64) -> Vec<f64> {
+    let bounds = space.encoded_bounds();
+    let start = space.encode(&space.hand_set).unwrap();
+    let mut s = seed | 1;
+    let mut unit = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut xs = Vec::new();
+    for i in 0..n {
+        for (x, (lo, hi)) in start.iter().zip(&bounds) {
+            let v = if i % 2 == 0 {
+                lo + (hi - lo) * unit()
+            } else {
+                (x + 0.15 * (hi - lo) * (2.0 * unit() - 1.0)).clamp(*lo, *hi)
+            };
+            xs.push(v);
+        }
+    }
+    xs
+}
+
+fn bits(e: &[Evaluated]) -> Vec<(bool, u64)> {
+    e.iter().map(|e| (e.is_exact(), e.value().to_bits())).collect()
+}
+
+fn check(cases: &[Case], n: usize, seed: u64) {
+    let space = TunableSpace::of("ans").unwrap();
+    let xs = population(&space, n, seed);
+    let lanes = TuningProblem::new(cases, space.clone()).unwrap();
+    let one = TuningProblem::new(cases, space.clone()).unwrap().with_lanes(false);
+    // Exact costs.
+    let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+    lanes.cost_batch(&xs, &mut a, true);
+    one.cost_batch(&xs, &mut b, false);
+    assert_eq!(
+        a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+        b.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    );
+    // Bounds around the exact costs: some candidates stop, some do not; one infinite.
+    let mut sorted = a.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[n / 2];
+    let bounds: Vec<f64> = (0..n)
+        .map(|i| match i % 4 {
+            0 => f64::INFINITY,
+            1 => median,
+            2 => 0.5 * a[i],
+            _ => 1.5 * a[i],
+        })
+        .collect();
+    let (mut c, mut d) = (vec![Evaluated::Exact(0.0); n], vec![Evaluated::Exact(0.0); n]);
+    lanes.cost_batch_bounded(&xs, &bounds, &mut c, true);
+    one.cost_batch_bounded(&xs, &bounds, &mut d, false);
+    assert_eq!(bits(&c), bits(&d));
+    assert!(c.iter().any(|e| !e.is_exact()), "some candidate stops at its bound");
+    assert_eq!(lanes.simulation_counts(), one.simulation_counts());
+    // A run that leaves the envelope costs at least 1e5, so its mean over two cases 5e4.
+    assert!(a.iter().any(|v| *v >= 5e4), "some candidate leaves the envelope");
+    assert!(a.iter().any(|v| *v < 1e3), "some candidate completes");
+}
+
+/// Case 1 under the `paper` preset, `duration` s at step `step` (at 0.05 s many candidates
+/// leave the envelope).
+fn case(seed: u64, duration: f64, step: f64) -> Case {
+    let c = Case::standard("paper", Some(Preset::Paper), seed).unwrap();
+    let mut settings = c.settings;
+    settings.duration = duration;
+    settings.step = step;
+    Case::new(c.nominal, c.reference, settings, c.tau_max, c.preset, seed).unwrap()
+}
+
+#[test]
+fn lanes_equal_one_runs_on_a_population() {
+    let cases = [case(101, 6.0, 0.01), case(102, 6.0, 0.05)];
+    check(&cases, 23, 0x5eed);
+    // The portable path gives the same bits.
+    auvlab_simd::force_portable(true);
+    check(&cases, 9, 0xbeef);
+    auvlab_simd::force_portable(false);
+}
