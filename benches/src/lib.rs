@@ -71,7 +71,9 @@ pub fn population_near_defaults(
     spread: f64,
     seed: u64,
 ) -> Vec<f64> {
-    let start = space.encode(&space.hand_set).expect("hand-set values encode");
+    let start = space
+        .encode(&space.hand_set)
+        .expect("hand-set values encode");
     let bounds = space.encoded_bounds();
     let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
     let mut unit = move || {

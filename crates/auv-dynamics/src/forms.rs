@@ -209,11 +209,13 @@ impl QuaternionForm<'_> {
                 if let Some(next) = self.rk4_step_forced(h, x, &forcing, env, has_current) {
                     return next;
                 }
-                Rk4::stages(h, 0.0, x, |_, x: &Vec13| self.derivative_forced(x, &forcing, env))
+                Rk4::stages(h, 0.0, x, |_, x: &Vec13| {
+                    self.derivative_forced(x, &forcing, env)
+                })
             }
-            ControlInput::Actuators(_) => {
-                Rk4::stages(h, 0.0, x, |_, x: &Vec13| self.derivative_in(0.0, x, input, env))
-            }
+            ControlInput::Actuators(_) => Rk4::stages(h, 0.0, x, |_, x: &Vec13| {
+                self.derivative_in(0.0, x, input, env)
+            }),
         };
         self.project_state(&mut next);
         next

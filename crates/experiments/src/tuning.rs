@@ -315,12 +315,12 @@ impl TuningProblem<'_> {
                         let ctrls = members.map(|i| &candidates[i].controllers[case]);
                         let lane_bounds = members.map(|i| rule(&candidates[i]));
                         match AnsLanes::<F64x4>::new(&ctrls) {
-                            Ok(mut lanes) => match self.cases[case]
-                                .run_ans_lanes(&mut lanes, &lane_bounds)
-                            {
-                                Ok(runs) => runs.into_iter().map(Some).collect(),
-                                Err(_) => vec![None; F64x4::LANES],
-                            },
+                            Ok(mut lanes) => {
+                                match self.cases[case].run_ans_lanes(&mut lanes, &lane_bounds) {
+                                    Ok(runs) => runs.into_iter().map(Some).collect(),
+                                    Err(_) => vec![None; F64x4::LANES],
+                                }
+                            }
                             Err(_) => vec![None; F64x4::LANES],
                         }
                     }

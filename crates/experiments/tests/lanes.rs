@@ -34,14 +34,18 @@ fn population(space: &TunableSpace, n: usize, seed: u64) -> Vec<f64> {
 }
 
 fn bits(e: &[Evaluated]) -> Vec<(bool, u64)> {
-    e.iter().map(|e| (e.is_exact(), e.value().to_bits())).collect()
+    e.iter()
+        .map(|e| (e.is_exact(), e.value().to_bits()))
+        .collect()
 }
 
 fn check(cases: &[Case], n: usize, seed: u64) {
     let space = TunableSpace::of("ans").unwrap();
     let xs = population(&space, n, seed);
     let lanes = TuningProblem::new(cases, space.clone()).unwrap();
-    let one = TuningProblem::new(cases, space.clone()).unwrap().with_lanes(false);
+    let one = TuningProblem::new(cases, space.clone())
+        .unwrap()
+        .with_lanes(false);
     // Exact costs.
     let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
     lanes.cost_batch(&xs, &mut a, true);
@@ -62,14 +66,23 @@ fn check(cases: &[Case], n: usize, seed: u64) {
             _ => 1.5 * a[i],
         })
         .collect();
-    let (mut c, mut d) = (vec![Evaluated::Exact(0.0); n], vec![Evaluated::Exact(0.0); n]);
+    let (mut c, mut d) = (
+        vec![Evaluated::Exact(0.0); n],
+        vec![Evaluated::Exact(0.0); n],
+    );
     lanes.cost_batch_bounded(&xs, &bounds, &mut c, true);
     one.cost_batch_bounded(&xs, &bounds, &mut d, false);
     assert_eq!(bits(&c), bits(&d));
-    assert!(c.iter().any(|e| !e.is_exact()), "some candidate stops at its bound");
+    assert!(
+        c.iter().any(|e| !e.is_exact()),
+        "some candidate stops at its bound"
+    );
     assert_eq!(lanes.simulation_counts(), one.simulation_counts());
     // A run that leaves the envelope costs at least 1e5, so its mean over two cases 5e4.
-    assert!(a.iter().any(|v| *v >= 5e4), "some candidate leaves the envelope");
+    assert!(
+        a.iter().any(|v| *v >= 5e4),
+        "some candidate leaves the envelope"
+    );
     assert!(a.iter().any(|v| *v < 1e3), "some candidate completes");
 }
 

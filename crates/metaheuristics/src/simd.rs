@@ -24,5 +24,5 @@
 //! test per dispatch site, and the golden tests (`tests/golden.rs`), which run whole
 //! optimisations on both paths in one process ([`force_portable`]; `docs/testing.md`).
 
-pub use auvlab_simd::{avx2_available, cpu_has_avx2, force_portable};
 pub(crate) use auvlab_simd::avx2_dispatch;
+pub use auvlab_simd::{avx2_available, cpu_has_avx2, force_portable};
