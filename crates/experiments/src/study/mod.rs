@@ -202,6 +202,14 @@ pub struct Outcome {
     pub wall_s: f64,
 }
 
+thread_local! {
+    /// How the tuning run on this thread evaluates its candidates (set by the executor
+    /// around each run: sequential while other runs keep the threads busy). A scheduling
+    /// choice only: every result is the same either way.
+    static RUN_EVALUATION: std::cell::Cell<metaheuristics::Evaluation> =
+        const { std::cell::Cell::new(metaheuristics::Evaluation::Parallel) };
+}
+
 /// A study's tuning run: `controller` tuned by `algorithm` on `cases` (the mean of paper eq. (58)
 /// over them) from a random or warm start, no checkpoints. Nothing in a study reads the
 /// population statistics, so bound-aware evaluation may also skip every candidate whose cost
@@ -224,7 +232,7 @@ pub(crate) fn tune_run(
         population,
         iterations,
         seed,
-        evaluation: metaheuristics::Evaluation::Parallel,
+        evaluation: RUN_EVALUATION.with(std::cell::Cell::get),
         warm_start,
         checkpoint_every: 0,
     };
@@ -447,7 +455,8 @@ impl<'a, S: Study> Executor<'a, S> {
             .copied()
             .filter(|i| !have.contains_key(i))
             .collect();
-        let done = AtomicUsize::new(0);
+        let (done, started) = (AtomicUsize::new(0), AtomicUsize::new(0));
+        let threads = rayon::current_num_threads();
         let (n_todo, progress) = (todo.len(), self.progress);
         if let Some(p) = progress {
             p(Progress {
@@ -460,7 +469,23 @@ impl<'a, S: Study> Executor<'a, S> {
             .par_iter()
             .map(|&i| {
                 let t = Instant::now();
-                let record = study.run(i)?;
+                // While more runs wait than there are threads, a run evaluates its
+                // candidates in its own thread: the threads are kept busy by the runs
+                // (a run that also spread its candidates over the pool would, on a thread
+                // that stole another run while it waited, stall until that run ended). The
+                // last runs spread their candidates. Results do not depend on it.
+                let waiting = n_todo - started.fetch_add(1, Ordering::Relaxed);
+                let inner = if waiting > threads {
+                    metaheuristics::Evaluation::Sequential
+                } else {
+                    metaheuristics::Evaluation::Parallel
+                };
+                let record = RUN_EVALUATION.with(|e| {
+                    e.set(inner);
+                    let record = study.run(i);
+                    e.set(metaheuristics::Evaluation::Parallel);
+                    record
+                })?;
                 let f = RunFile {
                     index: i,
                     key: study.key(i),
