@@ -509,11 +509,18 @@ fn preflight<C: Controller + ?Sized>(
     controller: &C,
     settings: &ClosedLoopSettings,
 ) -> Result<(usize, usize, Rk4, MetricsAccumulator), SimError> {
+    preflight_period(controller.period(), settings)
+}
+
+/// [`preflight`] of a controller with period `period` (also the lane-batched loop's checks).
+pub(crate) fn preflight_period(
+    period: f64,
+    settings: &ClosedLoopSettings,
+) -> Result<(usize, usize, Rk4, MetricsAccumulator), SimError> {
     let n = settings.steps()?;
     let h = settings.step;
     let hold = control_ratio(settings.control_period, h)?;
     let cp = settings.control_period();
-    let period = controller.period();
     if (period - cp).abs() > 1e-9 * cp || period.is_nan() {
         return Err(SimError::invalid(
             "controller period",

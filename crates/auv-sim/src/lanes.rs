@@ -13,7 +13,9 @@
 //! * measuring (Euler angles from the quaternion, unwrapped), the tracking error, the
 //!   metrics, the envelope and the cost bound are per lane, with the one-run functions
 //!   (they call `atan2` and `asin`, and each lane stops on its own);
-//! * the disturbance is evaluated per lane at the lane's state, with the one-run call.
+//! * the disturbance held per step is one call over the lanes
+//!   ([`Disturbance::environment_lanes`]: each lane's environment at its own state); sampled
+//!   per RK4 stage, the plant step is the one-run step lane by lane.
 //!
 //! A lane that leaves the envelope or reaches its bound stops: its result is fixed there
 //! (the failure penalty, or the bound's "at least"), its state is reset to the initial one
@@ -25,13 +27,13 @@
 use crate::SimError;
 use crate::closed_loop::{
     BoundedRun, ClosedLoopSettings, CostBound, DisturbanceSampling, FAIL_PITCH,
-    FAIL_POSITION_ERROR, RunResult, control_ratio, failure_cost,
+    FAIL_POSITION_ERROR, RunResult, failure_cost, preflight_period,
 };
 use crate::metrics::MetricsAccumulator;
 use auv_core::kinematics::rotation_from_quaternion;
 use auv_core::tracking_error;
 use auv_core::{
-    ControlInput, Disturbance, Disturbed, Environment, LaneController, Reference, Rk4, Tau,
+    ControlInput, Disturbance, Disturbed, Environment, LaneController, Reference, Tau,
     VehicleSnapshot,
 };
 use auv_dynamics::forms::{Vec13, sin_pitch};
@@ -111,21 +113,8 @@ where
             format!("one per lane ({})", T::LANES),
         ));
     }
-    let n = settings.steps()?;
+    let (n, hold, rk4, acc0) = preflight_period(controller.period(), settings)?;
     let h = settings.step;
-    let hold = control_ratio(settings.control_period, h)?;
-    let cp = settings.control_period();
-    let period = controller.period();
-    if (period - cp).abs() > 1e-9 * cp || period.is_nan() {
-        return Err(SimError::invalid(
-            "controller period",
-            period,
-            format!("must equal the control period ({cp} s)"),
-        ));
-    }
-    let rk4 = Rk4::new(h).map_err(|e| SimError::invalid("step", h, e.to_string()))?;
-    let acc0 = MetricsAccumulator::new(h, settings.settle_time)?
-        .with_mp(settings.mp, settings.step_targets);
     let form = QuaternionForm(plant);
     let sin_limit = FAIL_PITCH.sin();
     let tau_max = plant.limits().tau_max;

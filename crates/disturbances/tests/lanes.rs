@@ -70,8 +70,8 @@ fn the_set_in_lanes_equals_the_one_run_environment() {
                 let s: [VehicleSnapshot; 4] =
                     std::array::from_fn(|i| state(&mut rng, if i == k % 4 { odd } else { 0 }));
                 let got = set.environment_lanes(t, &lanes(&s));
-                for i in 0..4 {
-                    let want = set.environment(t, &s[i]);
+                for (i, si) in s.iter().enumerate() {
+                    let want = set.environment(t, si);
                     assert_eq!(
                         bits(&got.lane(i)),
                         bits(&want),

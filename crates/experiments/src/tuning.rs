@@ -397,18 +397,7 @@ impl Problem for TuningProblem<'_> {
                     *o = r.value();
                 }
             }
-            None => {
-                let d = self.bounds.dim();
-                if parallel && out.len() > 1 {
-                    xs.par_chunks_exact(d)
-                        .zip(out.par_iter_mut())
-                        .for_each(|(x, o)| *o = self.cost(x));
-                } else {
-                    for (x, o) in xs.chunks_exact(d).zip(out.iter_mut()) {
-                        *o = self.cost(x);
-                    }
-                }
-            }
+            None => metaheuristics::row_by_row(self, xs, out, parallel),
         }
     }
 
@@ -425,19 +414,7 @@ impl Problem for TuningProblem<'_> {
             .collect();
         match self.evaluate_in_lanes(xs, &finite, parallel) {
             Some(r) => out.copy_from_slice(&r),
-            None => {
-                let d = self.bounds.dim();
-                if parallel && out.len() > 1 {
-                    xs.par_chunks_exact(d)
-                        .zip(bounds.par_iter())
-                        .zip(out.par_iter_mut())
-                        .for_each(|((x, &b), o)| *o = self.cost_bounded(x, b));
-                } else {
-                    for ((x, &b), o) in xs.chunks_exact(d).zip(bounds).zip(out.iter_mut()) {
-                        *o = self.cost_bounded(x, b);
-                    }
-                }
-            }
+            None => metaheuristics::row_by_row_bounded(self, xs, bounds, out, parallel),
         }
     }
 

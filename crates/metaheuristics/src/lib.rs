@@ -64,4 +64,6 @@ pub use crate::executor::{
     BestSoFar, Budget, Checkpoint, Control, Executor, HistoryObserver, IterationRecord, Observer,
     OptResult, Run, Termination,
 };
-pub use crate::problem::{Bounds, Evaluated, Evaluation, Evaluator, FnProblem, Problem};
+pub use crate::problem::{
+    Bounds, Evaluated, Evaluation, Evaluator, FnProblem, Problem, row_by_row, row_by_row_bounded,
+};

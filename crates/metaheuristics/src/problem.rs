@@ -171,30 +171,49 @@ pub trait Problem: Sync {
         out: &mut [Evaluated],
         parallel: bool,
     ) {
-        let d = self.bounds().dim();
-        if parallel && out.len() > 1 {
-            xs.par_chunks_exact(d)
-                .zip(bounds.par_iter())
-                .zip(out.par_iter_mut())
-                .for_each(|((x, &b), o)| *o = self.cost_bounded(x, b));
-        } else {
-            for ((x, &b), o) in xs.chunks_exact(d).zip(bounds).zip(out.iter_mut()) {
-                *o = self.cost_bounded(x, b);
-            }
-        }
+        row_by_row_bounded(self, xs, bounds, out, parallel);
     }
 
     /// Costs of the rows of `xs` (`xs.len() == out.len() * D`) into `out`.
     fn cost_batch(&self, xs: &[f64], out: &mut [f64], parallel: bool) {
-        let d = self.bounds().dim();
-        if parallel && out.len() > 1 {
-            xs.par_chunks_exact(d)
-                .zip(out.par_iter_mut())
-                .for_each(|(x, o)| *o = self.cost(x));
-        } else {
-            for (x, o) in xs.chunks_exact(d).zip(out.iter_mut()) {
-                *o = self.cost(x);
-            }
+        row_by_row(self, xs, out, parallel);
+    }
+}
+
+/// The default [`Problem::cost_batch`]: [`Problem::cost`] of each row of `xs` into `out`, in
+/// parallel with rayon when `parallel` (each result written to its own index). For an
+/// override that batches some problems and falls back to this for the rest.
+pub fn row_by_row<P: Problem + ?Sized>(problem: &P, xs: &[f64], out: &mut [f64], parallel: bool) {
+    let d = problem.bounds().dim();
+    if parallel && out.len() > 1 {
+        xs.par_chunks_exact(d)
+            .zip(out.par_iter_mut())
+            .for_each(|(x, o)| *o = problem.cost(x));
+    } else {
+        for (x, o) in xs.chunks_exact(d).zip(out.iter_mut()) {
+            *o = problem.cost(x);
+        }
+    }
+}
+
+/// The default [`Problem::cost_batch_bounded`]: [`Problem::cost_bounded`] of each row of `xs`
+/// with its bound into `out`, in parallel with rayon when `parallel`.
+pub fn row_by_row_bounded<P: Problem + ?Sized>(
+    problem: &P,
+    xs: &[f64],
+    bounds: &[f64],
+    out: &mut [Evaluated],
+    parallel: bool,
+) {
+    let d = problem.bounds().dim();
+    if parallel && out.len() > 1 {
+        xs.par_chunks_exact(d)
+            .zip(bounds.par_iter())
+            .zip(out.par_iter_mut())
+            .for_each(|((x, &b), o)| *o = problem.cost_bounded(x, b));
+    } else {
+        for ((x, &b), o) in xs.chunks_exact(d).zip(bounds).zip(out.iter_mut()) {
+            *o = problem.cost_bounded(x, b);
         }
     }
 }
