@@ -1,5 +1,5 @@
 //! Times one ANS control step, scalar (`AnsController::control`) and four lanes
-//! (`AnsLanes<F64x4>::control`, portable build), in one process, and prints a hash of the
+//! (`AnsLanes<F64x4>::control`, on the portable and on the dispatched AVX2 path), in one process, and prints a hash of the
 //! scalar commands of a fixed measurement sequence in several settings (so two builds can
 //! be compared bit for bit).
 //!
@@ -182,21 +182,45 @@ fn main() {
         })
         .collect();
     let rp = fixed.0;
-    let mut best_lanes = f64::INFINITY;
-    for _ in 0..15 {
-        lanes.reset();
-        let n = 50_000;
-        let t0 = Instant::now();
-        for k in 0..n {
-            let (eta, nu) = &packed[k % 4096];
-            black_box(lanes.control(0.01 * (k % 4096) as f64, eta, nu, &rp));
+    for (path, portable) in [("portable", true), ("dispatched", false)] {
+        auvlab_simd::force_portable(portable);
+        let mut best_lanes = f64::INFINITY;
+        for _ in 0..15 {
+            lanes.reset();
+            let n = 50_000;
+            best_lanes = best_lanes.min(lane_steps(&mut lanes, &packed, &rp, n) / n as f64 * 1e9);
         }
-        best_lanes = best_lanes.min(t0.elapsed().as_secs_f64() / n as f64 * 1e9);
+        println!(
+            "AnsLanes<F64x4>::control, {path} (AVX2 {}): {best_lanes:.1} ns per 4-lane step \
+             ({:.1} ns per lane; {:.2}x the scalar step per lane)",
+            auvlab_simd::avx2_available(),
+            best_lanes / 4.0,
+            best / (best_lanes / 4.0)
+        );
     }
-    println!(
-        "AnsLanes<F64x4>::control: {best_lanes:.1} ns per 4-lane step ({:.1} ns per lane; \
-         {:.2}x the scalar step)",
-        best_lanes / 4.0,
-        best_lanes / best
-    );
+}
+
+auvlab_simd::avx2_dispatch! {
+    /// `n` lane steps over the packed measurements; returns the seconds taken.
+    fn lane_steps(
+        lanes: &mut AnsLanes<F64x4>,
+        packed: &[(Vec6Of<F64x4>, Vec6Of<F64x4>)],
+        rp: &ReferencePoint,
+        n: usize,
+    ) -> f64 => lane_steps_avx2, lane_steps_portable;
+}
+
+#[inline(always)]
+fn lane_steps_portable(
+    lanes: &mut AnsLanes<F64x4>,
+    packed: &[(Vec6Of<F64x4>, Vec6Of<F64x4>)],
+    rp: &ReferencePoint,
+    n: usize,
+) -> f64 {
+    let t0 = Instant::now();
+    for k in 0..n {
+        let (eta, nu) = &packed[k % packed.len()];
+        black_box(lanes.control(0.01 * (k % packed.len()) as f64, eta, nu, rp));
+    }
+    t0.elapsed().as_secs_f64()
 }
