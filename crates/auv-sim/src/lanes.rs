@@ -143,7 +143,7 @@ where
                 continue;
             }
             if k > 0 {
-                let xi = Vec13::from_fn(|j, _| x[j].lane(i));
+                let xi = lane_of(&x, i);
                 l.state = VehicleState::from_quaternion_vector(&xi, Some(&l.state));
             }
             let e = tracking_error(&r.eta, &l.state.eta);
@@ -184,12 +184,15 @@ where
             (held_tau, held_sat) = controller.control_lanes(t, &eta, &nu, &r);
         }
         // The plant's own limits apply at every step (a generalised force: a clamp per axis).
-        let applied = SVector::<T, 6>::from_fn(|j, _| held_tau[j].clamp(-tau_max[j], tau_max[j]));
+        let mut applied = held_tau;
+        for j in 0..6 {
+            applied[j] = held_tau[j].clamp(-tau_max[j], tau_max[j]);
+        }
         for (i, l) in lanes.iter_mut().enumerate() {
             if l.end.is_some() {
                 continue;
             }
-            let tau = Tau::from_fn(|j, _| applied[j].lane(i));
+            let tau = lane_of(&applied, i);
             if !tau.iter().all(|v| v.is_finite()) {
                 l.stop = Some((t, "the controller returned a non-finite input".into()));
                 l.end = Some(finish(l, settings, n, h));
@@ -217,7 +220,7 @@ where
                 let plant_d = Disturbed::new(&form, disturbance);
                 let mut next = x;
                 for i in (0..T::LANES).filter(|&i| running[i]) {
-                    let xi = Vec13::from_fn(|j, _| x[j].lane(i));
+                    let xi = lane_of(&x, i);
                     let input = ControlInput::Generalized(lanes[i].tau);
                     let xn = rk4.step(&plant_d, t, &xi, &input);
                     for j in 0..13 {
@@ -233,7 +236,7 @@ where
                 continue;
             }
             l.steps += 1;
-            let xi = Vec13::from_fn(|j, _| x[j].lane(i));
+            let xi = lane_of(&x, i);
             let stop = if !xi.iter().all(|v| v.is_finite()) {
                 Some("the vehicle state became non-finite".to_string())
             } else {
@@ -303,14 +306,25 @@ fn held_step<T: Real>(
     }
     let mut next = *x;
     for i in live() {
-        let xi = Vec13::from_fn(|j, _| x[j].lane(i));
-        let tau = Tau::from_fn(|j, _| applied[j].lane(i));
+        let xi = lane_of(x, i);
+        let tau = lane_of(applied, i);
         let xn = form.rk4_step_held(h, &xi, &ControlInput::Generalized(tau), &env.lane(i));
         for j in 0..13 {
             next[j].set_lane(i, xn[j]);
         }
     }
     next
+}
+
+/// Lane `i` of every element of `v`. (A written-out loop: `SVector::from_fn` with its
+/// closure is not always inlined, and a call leaves the AVX2 build of the batch.)
+#[inline(always)]
+fn lane_of<T: Real, const R: usize>(v: &SVector<T, R>, i: usize) -> SVector<f64, R> {
+    let mut a = [0.0; R];
+    for (a, v) in a.iter_mut().zip(v.iter()) {
+        *a = v.lane(i);
+    }
+    SVector::from(a)
 }
 
 /// The result of a lane that ended (completed, or left the envelope), as the one-run loop

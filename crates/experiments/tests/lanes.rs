@@ -105,3 +105,44 @@ fn lanes_equal_one_runs_on_a_population() {
     check(&cases, 9, 0xbeef);
     auvlab_simd::force_portable(false);
 }
+
+/// What [`optimise`] compares, as bits: history, best position, best cost, evaluations, and
+/// the simulation counters (runs, steps, stopped runs).
+type Outcome = (Vec<u64>, Vec<u64>, u64, u64, (u64, u64, u64));
+
+/// A short bound-aware optimisation of `solver` on `cases`, with or without lanes.
+fn optimise<S: metaheuristics::Solver + Clone>(cases: &[Case], solver: S, lanes: bool) -> Outcome {
+    let space = TunableSpace::of("ans").unwrap();
+    let p = TuningProblem::new(cases, space).unwrap().with_lanes(lanes);
+    let r = metaheuristics::Executor::new(&p, solver, 9)
+        .budget(metaheuristics::Budget::Iterations(3))
+        .seed(11)
+        .evaluation(metaheuristics::Evaluation::Parallel)
+        .bound_aware(true)
+        .run()
+        .unwrap();
+    let c = p.simulation_counts();
+    (
+        r.history.iter().map(|v| v.to_bits()).collect(),
+        r.best_position.iter().map(|v| v.to_bits()).collect(),
+        r.best_cost.to_bits(),
+        r.evaluations,
+        (c.runs, c.steps, c.stopped),
+    )
+}
+
+#[test]
+fn whole_optimisations_are_the_same_with_and_without_lanes() {
+    // Two cases, one at a coarse step where many candidates leave the envelope.
+    let cases = [case(101, 4.0, 0.01), case(102, 4.0, 0.05)];
+    let igwo = |l| optimise(&cases, metaheuristics::IgwoDlh::default(), l);
+    let with = igwo(true);
+    assert!(with.4.2 > 0, "some runs stop at their bound");
+    assert_eq!(with, igwo(false), "I-GWO-DLH");
+    let hgwo = |l| optimise(&cases, metaheuristics::HgwoSa::default(), l);
+    assert_eq!(hgwo(true), hgwo(false), "HGWO-SA (IGWO)");
+    let pso = |l| optimise(&cases, metaheuristics::Pso::default(), l);
+    assert_eq!(pso(true), pso(false), "PSO");
+    let ga = |l| optimise(&cases, metaheuristics::Ga::default(), l);
+    assert_eq!(ga(true), ga(false), "GA");
+}
