@@ -307,11 +307,12 @@ fn quaternion_assemble<T: Real>(
     let q: Vector4<T> = x.fixed_rows::<4>(9).into_owned();
     let pos_dot = rot * Vector3::new(nu[0], nu[1], nu[2]);
     let q_dot = quaternion_rate(&q, &Vector3::new(nu[3], nu[4], nu[5]));
-    let mut dx = SVector::<T, 13>::zeros();
-    dx.fixed_rows_mut::<6>(0).copy_from(nu_dot);
-    dx.fixed_rows_mut::<3>(6).copy_from(&pos_dot);
-    dx.fixed_rows_mut::<4>(9).copy_from(&q_dot);
-    dx
+    // Written out: `zeros()` and `copy_from` go through nalgebra's generic iterators, which
+    // are not always inlined into a lane batch's AVX2 build.
+    SVector::from([
+        nu_dot[0], nu_dot[1], nu_dot[2], nu_dot[3], nu_dot[4], nu_dot[5], pos_dot[0], pos_dot[1],
+        pos_dot[2], q_dot[0], q_dot[1], q_dot[2], q_dot[3],
+    ])
 }
 
 impl auv_core::Dynamics for QuaternionForm<'_> {

@@ -136,8 +136,10 @@ where
     for k in 0..=n {
         let t = k as f64 * h;
         let r = reference.at(t);
-        let mut eta = SVector::<T, 6>::zeros();
-        let mut nu = SVector::<T, 6>::zeros();
+        // (`from` an array: `zeros()` goes through nalgebra's generic iterators, which are
+        // not inlined into the AVX2 build.)
+        let mut eta = SVector::<T, 6>::from([T::zero(); 6]);
+        let mut nu = SVector::<T, 6>::from([T::zero(); 6]);
         for (i, l) in lanes.iter_mut().enumerate() {
             if l.end.is_some() {
                 continue;
