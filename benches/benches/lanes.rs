@@ -4,14 +4,13 @@
 //! evaluated by the tuning problem with and without lanes (one thread, exact costs). Each
 //! pair is measured in one process, for the ratio.
 
-use auvlab_benches::population_near_defaults;
+use auvlab_benches::{ans_controllers, population_near_defaults};
 use auvlab_simd::{F64x4, Real};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use disturbances::Preset;
-use experiments::controllers::ControllerParams;
 use experiments::{Case, TunableSpace, TuningProblem};
 use metaheuristics::Problem;
-use smc_controller::{AnsController, AnsLanes, AnsSettings};
+use smc_controller::{AnsController, AnsLanes};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -20,19 +19,7 @@ fn bench(c: &mut Criterion) {
     // Candidates near the defaults: they complete their 20 s (a diverging lane would make
     // the batch cheaper, not the comparison fairer).
     let xs = population_near_defaults(&space, 25, 0.1, 3);
-    let controllers: Vec<AnsController> = xs
-        .chunks_exact(space.dim())
-        .take(F64x4::LANES)
-        .map(|x| match space.decode(x).expect("decode") {
-            ControllerParams::Ans(p) => AnsController::new(
-                p,
-                AnsSettings::new(case.settings.control_period(), case.tau_max),
-                &case.nominal,
-            )
-            .expect("controller"),
-            _ => unreachable!("the ans space"),
-        })
-        .collect();
+    let controllers = ans_controllers(&case, &space, &xs[..F64x4::LANES * space.dim()]);
     let refs: Vec<&AnsController> = controllers.iter().collect();
 
     let mut g = c.benchmark_group("lanes");

@@ -6,12 +6,11 @@
 //!
 //! `cargo run --release -p auvlab-benches --example lanes_min [-- REPETITIONS]`
 
-use auvlab_benches::population_near_defaults;
+use auvlab_benches::{ans_controllers, population_near_defaults};
 use auvlab_simd::{F64x4, Real};
 use disturbances::Preset;
-use experiments::controllers::ControllerParams;
 use experiments::{Case, TunableSpace};
-use smc_controller::{AnsController, AnsLanes, AnsSettings};
+use smc_controller::{AnsController, AnsLanes};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -23,18 +22,7 @@ fn main() {
     let case = Case::standard("paper", Some(Preset::Paper), 101).expect("case");
     let space = TunableSpace::of("ans").expect("space");
     let xs = population_near_defaults(&space, F64x4::LANES, 0.1, 3);
-    let controllers: Vec<AnsController> = xs
-        .chunks_exact(space.dim())
-        .map(|x| match space.decode(x).expect("decode") {
-            ControllerParams::Ans(p) => AnsController::new(
-                p,
-                AnsSettings::new(case.settings.control_period(), case.tau_max),
-                &case.nominal,
-            )
-            .expect("controller"),
-            _ => unreachable!("the ans space"),
-        })
-        .collect();
+    let controllers = ans_controllers(&case, &space, &xs);
     let refs: Vec<&AnsController> = controllers.iter().collect();
     let time = |f: &mut dyn FnMut()| {
         let t = Instant::now();

@@ -92,3 +92,25 @@ pub fn population_near_defaults(
     }
     xs
 }
+
+/// The ANS controllers of the encoded candidates `xs` (rows of `space`, the `ans` space) on
+/// `case`: what a tuning evaluation builds for each candidate.
+pub fn ans_controllers(
+    case: &experiments::Case,
+    space: &experiments::TunableSpace,
+    xs: &[f64],
+) -> Vec<smc_controller::AnsController> {
+    xs.chunks_exact(space.dim())
+        .map(|x| match space.decode(x).expect("decode") {
+            experiments::controllers::ControllerParams::Ans(p) => {
+                smc_controller::AnsController::new(
+                    p,
+                    smc_controller::AnsSettings::new(case.settings.control_period(), case.tau_max),
+                    &case.nominal,
+                )
+                .expect("controller")
+            }
+            _ => panic!("ans_controllers: the candidates of another space"),
+        })
+        .collect()
+}
