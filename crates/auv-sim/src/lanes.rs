@@ -61,6 +61,9 @@ pub struct LaneCase<'a, D: Disturbance> {
 /// One lane's bookkeeping: everything the one-run loop keeps that is not lane arithmetic.
 struct LaneState {
     state: VehicleState,
+    /// The lane's integrator state after the last step (read out of the lanes once, for the
+    /// envelope checks and the next measurement).
+    x: Vec13,
     acc: MetricsAccumulator,
     /// `None` while the lane runs.
     end: Option<BoundedRun>,
@@ -123,6 +126,7 @@ where
     let mut lanes: Vec<LaneState> = (0..T::LANES)
         .map(|_| LaneState {
             state: settings.initial,
+            x: x0,
             acc: acc0.clone(),
             end: None,
             stop: None,
@@ -145,8 +149,7 @@ where
                 continue;
             }
             if k > 0 {
-                let xi = lane_of(&x, i);
-                l.state = VehicleState::from_quaternion_vector(&xi, Some(&l.state));
+                l.state = VehicleState::from_quaternion_vector(&l.x, Some(&l.state));
             }
             let e = tracking_error(&r.eta, &l.state.eta);
             let pos_err = e.fixed_rows::<3>(0).norm();
@@ -238,11 +241,12 @@ where
                 continue;
             }
             l.steps += 1;
-            let xi = lane_of(&x, i);
+            l.x = lane_of(&x, i);
+            let xi = &l.x;
             let stop = if !xi.iter().all(|v| v.is_finite()) {
                 Some("the vehicle state became non-finite".to_string())
             } else {
-                let sin_theta = sin_pitch(&xi);
+                let sin_theta = sin_pitch(xi);
                 (sin_theta.abs() >= sin_limit).then(|| {
                     format!(
                         "pitch |theta| = {:.2} deg reached the 85 deg envelope",
