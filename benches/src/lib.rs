@@ -114,3 +114,24 @@ pub fn ans_controllers(
         })
         .collect()
 }
+
+/// The ANFSGA controllers of the encoded candidates `xs` (rows of `space`, the `anfsga`
+/// space) on `case`: what a tuning evaluation builds for each candidate.
+pub fn anfsga_controllers(
+    case: &experiments::Case,
+    space: &experiments::TunableSpace,
+    xs: &[f64],
+) -> Vec<baselines::anfsga::AnfsgaController> {
+    use baselines::anfsga::{AnfsgaController, AnfsgaSettings};
+    xs.chunks_exact(space.dim())
+        .map(|x| match space.decode(x).expect("decode") {
+            experiments::controllers::ControllerParams::Anfsga(p) => AnfsgaController::new(
+                p,
+                AnfsgaSettings::new(case.settings.control_period(), case.tau_max),
+                &case.nominal,
+            )
+            .expect("controller"),
+            _ => panic!("anfsga_controllers: the candidates of another space"),
+        })
+        .collect()
+}

@@ -160,50 +160,66 @@ fn closed_loop_runs_do_not_allocate_per_step() {
     }
 }
 
+/// The allocations of one lane batch of four candidates near the defaults of `controller`
+/// over `duration` s of the paper's case (the `paper` preset, held per step), built, packed
+/// and run by `batch` (building and packing allocate the same whatever the duration); every
+/// lane must complete.
+fn batch_allocations(
+    controller: &str,
+    duration: f64,
+    batch: impl Fn(&experiments::Case, &[f64]) -> Vec<experiments::BoundedRun>,
+) -> usize {
+    use auvlab_simd::{F64x4, Real};
+    let mut case =
+        experiments::Case::standard("paper", Some(disturbances::Preset::Paper), 101).unwrap();
+    case.settings = case.settings.with_duration(duration);
+    let space = experiments::TunableSpace::of(controller).unwrap();
+    let xs = auvlab_benches::population_near_defaults(&space, F64x4::LANES, 0.05, 5);
+    let before = allocations();
+    let runs = batch(&case, &xs);
+    let after = allocations();
+    for r in &runs {
+        let experiments::BoundedRun::Complete(r) = r else {
+            panic!("no bound was given")
+        };
+        assert!(!r.diverged, "{:?}", r.reason);
+    }
+    after - before
+}
+
 /// A lane batch allocates only when it starts and when a lane ends, never per step: four
-/// ANS candidates in the lanes of `Case::run_ans_lanes` (the `paper` preset, held per step)
-/// make the same number of allocations over 2 s as over 6 s of the paper's case.
+/// ANS candidates in the lanes of `Case::run_ans_lanes` and four ANFSGA candidates in those
+/// of `Case::run_anfsga_lanes` make the same number of allocations over 2 s as over 6 s of
+/// the paper's case.
 #[test]
 fn lane_batches_do_not_allocate_per_step() {
-    use auvlab_simd::{F64x4, Real};
-    use disturbances::Preset;
-    use experiments::controllers::ControllerParams;
-    use experiments::{Case, TunableSpace};
-    use smc_controller::{AnsController, AnsLanes, AnsSettings};
-    let case = Case::standard("paper", Some(Preset::Paper), 101).unwrap();
-    let space = TunableSpace::of("ans").unwrap();
-    let xs = auvlab_benches::population_near_defaults(&space, F64x4::LANES, 0.05, 5);
-    let count = |duration: f64| {
-        let mut c = case.clone();
-        c.settings = c.settings.with_duration(duration);
-        let controllers: Vec<AnsController> = xs
-            .chunks_exact(space.dim())
-            .map(|x| match space.decode(x).unwrap() {
-                ControllerParams::Ans(p) => AnsController::new(
-                    p,
-                    AnsSettings::new(c.settings.control_period(), c.tau_max),
-                    &c.nominal,
-                )
-                .unwrap(),
-                _ => unreachable!("the ans space"),
-            })
-            .collect();
-        let refs: Vec<&AnsController> = controllers.iter().collect();
-        let mut lanes = AnsLanes::<F64x4>::new(&refs).unwrap();
-        let before = allocations();
-        let runs = c.run_ans_lanes(&mut lanes, &[None; 4]).unwrap();
-        let after = allocations();
-        for r in &runs {
-            let experiments::BoundedRun::Complete(r) = r else {
-                panic!("no bound was given")
-            };
-            assert!(!r.diverged, "{:?}", r.reason);
-        }
-        after - before
+    use auvlab_simd::F64x4;
+    use baselines::anfsga::{AnfsgaController, AnfsgaLanes};
+    use smc_controller::{AnsController, AnsLanes};
+    let space = |name| experiments::TunableSpace::of(name).unwrap();
+    let ans = |duration| {
+        batch_allocations("ans", duration, |case, xs| {
+            let controllers = auvlab_benches::ans_controllers(case, &space("ans"), xs);
+            let refs: Vec<&AnsController> = controllers.iter().collect();
+            let mut lanes = AnsLanes::<F64x4>::new(&refs).unwrap();
+            case.run_ans_lanes(&mut lanes, &[None; 4]).unwrap()
+        })
     };
-    let (short, long) = (count(2.0), count(6.0));
-    assert_eq!(
-        short, long,
-        "allocations grow with the number of steps: {short} over 2 s, {long} over 6 s"
-    );
+    let anfsga = |duration| {
+        batch_allocations("anfsga", duration, |case, xs| {
+            let controllers = auvlab_benches::anfsga_controllers(case, &space("anfsga"), xs);
+            let refs: Vec<&AnfsgaController> = controllers.iter().collect();
+            let mut lanes = AnfsgaLanes::<F64x4>::new(&refs).unwrap();
+            case.run_anfsga_lanes(&mut lanes, &[None; 4]).unwrap()
+        })
+    };
+    for (name, count) in [("ANS", &ans as &dyn Fn(f64) -> usize), ("ANFSGA", &anfsga)] {
+        // A first batch builds what a process caches (ANFSGA's rule bases).
+        count(1.0);
+        let (short, long) = (count(2.0), count(6.0));
+        assert_eq!(
+            short, long,
+            "{name}: allocations grow with the number of steps: {short} over 2 s, {long} over 6 s"
+        );
+    }
 }

@@ -1,5 +1,8 @@
 //! Support for controller tests: a set-point reference, the tracking check that every
-//! controller's closed-loop tests apply, a scaled nominal model and a one-step force probe.
+//! controller's closed-loop tests apply, a scaled nominal model, a one-step force probe, and
+//! what the lane tests of the controllers share (a one-point reference, a reproducible
+//! stream, a moving reference, noisy measurements with non-finite values, parameters drawn
+//! within or at their bounds).
 //!
 //! A controller crate's tests dev-depend on `auv-sim` and run the real references and the
 //! real loop ([`crate::run_closed_loop`]) instead of local copies:
@@ -179,6 +182,110 @@ pub fn generalized_force(
         ControlInput::Generalized(tau) => tau,
         ControlInput::Actuators(_) => panic!("{}: generalised force expected", controller.name()),
     }
+}
+
+/// A reference that is one given point (η_d, η̇_d, η̈_d) at every t, for comparing a
+/// controller with its lanes on one step; its nominal duration is 1 s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct At(pub ReferencePoint);
+
+impl Reference for At {
+    fn at(&self, _t: f64) -> ReferencePoint {
+        self.0
+    }
+    fn duration(&self) -> f64 {
+        1.0
+    }
+    fn name(&self) -> &str {
+        "at"
+    }
+}
+
+/// xorshift64 (Marsaglia 2003): a reproducible stream for the lane tests' measurements.
+#[derive(Debug, Clone)]
+pub struct TestRng(pub u64);
+
+impl TestRng {
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [−1, 1).
+    pub fn sym(&mut self) -> f64 {
+        2.0 * self.unit() - 1.0
+    }
+}
+
+/// A moving 6-DOF reference point at `t` (surge at 1 m/s, sinusoidal sway, heave and
+/// attitude, a yaw ramp), for the lane tests of the controllers.
+pub fn moving_reference_point(t: f64) -> ReferencePoint {
+    let (s, c) = (0.3 * t).sin_cos();
+    ReferencePoint {
+        eta: Eta::new(t, 2.0 * s, 0.5 * c, 0.05 * s, -0.1 * c, 0.2 * t + 3.0),
+        eta_dot: Eta::new(1.0, 0.6 * c, -0.15 * s, 0.015 * c, 0.03 * s, 0.2),
+        eta_ddot: Eta::new(0.0, -0.18 * s, -0.045 * c, -0.0045 * s, 0.009 * c, 0.0),
+    }
+}
+
+/// Lane `lane`'s measurement at step `k` of a lane test: `rp` plus uniform noise of
+/// amplitude `amplitude[lane]` (1 m/s of surge added); lane 1 gets yaw jumps of up to 3 rad
+/// every 7th step, lane 2 NaN, ±∞ and huge values now and then.
+pub fn lane_measurement(
+    rng: &mut TestRng,
+    rp: &ReferencePoint,
+    amplitude: [f64; 4],
+    lane: usize,
+    k: usize,
+) -> Measurement {
+    let amp = amplitude[lane];
+    let mut eta = rp.eta + Eta::from_fn(|_, _| amp * rng.sym());
+    let mut nu = Nu::from_fn(|_, _| amp * rng.sym());
+    nu[0] += 1.0;
+    if lane == 1 && k.is_multiple_of(7) {
+        eta[5] += 3.0 * rng.sym();
+    }
+    if lane == 2 {
+        match k % 41 {
+            5 => eta[4] = f64::NAN,
+            11 => nu[1] = 1e200,
+            17 => eta[5] = f64::INFINITY,
+            23 => nu[3] = f64::NAN,
+            29 => eta[0] = -1e300,
+            _ => {}
+        }
+    }
+    Measurement { eta, nu }
+}
+
+/// Parameters of `P` drawn uniformly in its encoded space (random within its bounds).
+pub fn random_params<P: auv_core::ParamVector>(rng: &mut TestRng) -> P
+where
+    P::Error: std::fmt::Debug,
+{
+    let v: Vec<f64> = P::bounds()
+        .iter()
+        .map(|b| {
+            let (lo, hi) = b.encoded();
+            b.decode(lo + rng.unit() * (hi - lo))
+        })
+        .collect();
+    P::from_vector(&v).expect("values within the bounds")
+}
+
+/// Parameters of `P` with every value at its upper (`upper`) or lower bound.
+pub fn bound_params<P: auv_core::ParamVector>(upper: bool) -> P
+where
+    P::Error: std::fmt::Debug,
+{
+    let v: Vec<f64> = P::bounds()
+        .iter()
+        .map(|b| if upper { b.upper } else { b.lower })
+        .collect();
+    P::from_vector(&v).expect("values at the bounds")
 }
 
 #[cfg(test)]

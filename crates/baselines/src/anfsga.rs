@@ -25,13 +25,14 @@
 //! (`docs/baselines.md#model-knowledge-and-fairness`).
 
 use crate::BaselineError;
-use crate::fuzzy::{Firing, MAX_RULES, RuleBase, gaussian_grid, switching_rule_base};
+use crate::fuzzy::{MAX_RULES, RuleBase, gaussian_grid, switching_rule_base, weighted};
 use crate::params_table::{self, DofParams};
 use auv_core::{
-    Attitude, ControlInput, ControlOutput, Controller, Encoding, Mat6, Measurement, NominalModel,
-    ParamBound, ParamToml, ParamVector, Reference, SlidingFrame, Tau, body_state_inputs,
-    saturate_demand,
+    Attitude, ControlInput, ControlOutput, Controller, Encoding, Mat6Of, Measurement, NominalModel,
+    ParamBound, ParamToml, ParamVector, Reference, ReferencePoint, SlidingFrame, Tau, Vec6Of,
+    body_state_inputs_lanes, saturate_demand,
 };
+use auvlab_simd::{Mask as _, Real};
 
 /// One DOF's tunable parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -337,15 +338,152 @@ pub struct AnfsgaDiagnostics {
     pub rho: f64,
 }
 
+/// What the law needs per lane: the tuned constants (λ_j, K_j, φ_j, γ_j), M₀ and the
+/// adaptive consequents θ_j. `T = f64` is one controller ([`AnfsgaController`]); a wider
+/// `T` is one controller per lane ([`AnfsgaLanes`]).
+#[derive(Debug, Clone)]
+struct LawState<T: Real> {
+    lambda: [T; 6],
+    k: [T; 6],
+    phi: [T; 6],
+    gamma: [T; 6],
+    m0: Mat6Of<T>,
+    /// θ_j of approximator j (the first [`RuleBase::len`] entries are used).
+    theta: [[T; MAX_RULES]; 6],
+    /// Scratch: the normalised firing strengths ξ_j of the step under way.
+    xi: [[T; MAX_RULES]; 6],
+}
+
+/// One step's results per lane.
+struct StepOut<T: Real> {
+    tau: Vec6Of<T>,
+    rho: T,
+    saturated: T::Mask,
+    s: [T; 6],
+    f_hat: [T; 6],
+    u_fs: [T; 6],
+}
+
+impl<T: Real> LawState<T> {
+    /// One control step of every lane (the module docs' law, in the numbered order of
+    /// `docs/controllers.md#the-law-step-by-step`) at the measured `eta`, `nu` against the
+    /// reference point `rp`. Updates θ in the lanes that did not saturate.
+    // The law is written per DOF j over parallel arrays, as the equations are.
+    #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
+    fn step(
+        &mut self,
+        st: &AnfsgaSettings,
+        approximator: &RuleBase<2>,
+        eta: &Vec6Of<T>,
+        nu: &Vec6Of<T>,
+        rp: ReferencePoint,
+    ) -> StepOut<T> {
+        let dt = st.period;
+        // 1.–3. Kinematics at the measured attitude, errors, sliding variables s = ė + λe.
+        let att = Attitude::new_fast_lanes(eta[3], eta[4], eta[5]);
+        let frame = SlidingFrame::new_lanes(att, eta, nu, rp, self.lambda);
+        let s = *frame.s();
+        // 4. Fuzzy approximators: ξ_j and f̂ (centre-average defuzzification, θᵀξ).
+        let scaled = |j: usize, a: T, b: T| {
+            let sc = st.input_scale[j];
+            [a / T::splat(sc[0]), b / T::splat(sc[1])]
+        };
+        let n = approximator.len();
+        let mut f_hat = [T::zero(); 6];
+        match st.inputs {
+            ApproximatorInputs::BodyState => {
+                let raw = body_state_inputs_lanes(eta, nu);
+                let mut a_hat = [T::zero(); 6];
+                for j in 0..6 {
+                    approximator.firing_into(scaled(j, raw[j][0], raw[j][1]), &mut self.xi[j]);
+                    a_hat[j] = weighted(&self.theta[j][..n], &self.xi[j][..n]);
+                }
+                // f̂ = J̇ν + J â (kinematics only).
+                f_hat = frame.lumped_estimate(&a_hat);
+            }
+            ApproximatorInputs::Errors => {
+                let (e, e_dot) = (frame.e(), frame.e_dot());
+                for j in 0..6 {
+                    approximator.firing_into(scaled(j, e[j], e_dot[j]), &mut self.xi[j]);
+                    f_hat[j] = weighted(&self.theta[j][..n], &self.xi[j][..n]);
+                }
+            }
+        }
+        // 5.–6. Fuzzy switching term and desired earth-frame acceleration.
+        let mut u_fs = [T::zero(); 6];
+        let mut a = frame.reaching_acceleration();
+        for j in 0..6 {
+            u_fs[j] = self.k[j] * st.switching.output([s[j] / self.phi[j]]);
+            a[j] = a[j] - f_hat[j] + u_fs[j];
+        }
+        // 7. τ = M₀ J⁻¹ a.
+        let tau_raw = frame.demand(&self.m0, &a);
+        // 8. Direction-preserving saturation (a non-finite demand becomes zero, flagged).
+        let (tau, rho, saturated) = saturate_demand(&tau_raw, &st.tau_max);
+        // 9. Conditional integration: θ adapts only on unsaturated steps, lane by lane.
+        let live = !saturated;
+        if live.any() {
+            let drive = match st.inputs {
+                ApproximatorInputs::BodyState => frame.adaptation_drive(),
+                ApproximatorInputs::Errors => s,
+            };
+            let (sigma, bound) = (T::splat(st.sigma), st.theta_max);
+            for j in 0..6 {
+                let step = T::splat(dt) * self.gamma[j];
+                let th = &mut self.theta[j];
+                for (rr, &xi) in self.xi[j][..n].iter().enumerate() {
+                    let next = th[rr] - step * (drive[j] * xi + sigma * th[rr]);
+                    th[rr] = T::select(live, next.clamp(-bound, bound), th[rr]);
+                }
+            }
+        }
+        StepOut {
+            tau,
+            rho,
+            saturated,
+            s,
+            f_hat,
+            u_fs,
+        }
+    }
+}
+
 /// The ANFSGA controller (module docs).
 #[derive(Debug, Clone)]
 pub struct AnfsgaController {
     params: AnfsgaParams,
     settings: AnfsgaSettings,
-    m0: Mat6,
     approximator: RuleBase<2>,
-    theta: [[f64; MAX_RULES]; 6],
+    law: LawState<f64>,
     last: AnfsgaDiagnostics,
+}
+
+/// The 5 × 5 approximator rule base of `settings` (initial consequents 0). It depends only
+/// on the inputs and σ_mf; each thread keeps the last one built, because building it
+/// validates its coverage (thousands of memberships) and a tuning run builds a controller
+/// per candidate and case.
+fn approximator_of(settings: &AnfsgaSettings) -> Result<RuleBase<2>, BaselineError> {
+    type Key = (ApproximatorInputs, u64);
+    thread_local! {
+        static LAST: std::cell::RefCell<Option<(Key, RuleBase<2>)>> =
+            const { std::cell::RefCell::new(None) };
+    }
+    let key = (settings.inputs, settings.sigma_mf.to_bits());
+    if let Some(hit) = LAST.with_borrow(|last| {
+        last.as_ref()
+            .filter(|(k, _)| *k == key)
+            .map(|(_, rb)| rb.clone())
+    }) {
+        return Ok(hit);
+    }
+    let names = match settings.inputs {
+        ApproximatorInputs::BodyState => ["state_a", "state_b"],
+        ApproximatorInputs::Errors => ["e", "e_dot"],
+    };
+    let rb = gaussian_grid(names, settings.sigma_mf, 1.0, |_| 0.0)?;
+    LAST.set(Some((key, rb.clone())));
+    Ok(rb)
 }
 
 impl AnfsgaController {
@@ -359,17 +497,21 @@ impl AnfsgaController {
     ) -> Result<Self, BaselineError> {
         AnfsgaParams::from_vector(&params.to_vector())?;
         settings.validate()?;
-        let names = match settings.inputs {
-            ApproximatorInputs::BodyState => ["state_a", "state_b"],
-            ApproximatorInputs::Errors => ["e", "e_dot"],
+        let approximator = approximator_of(&settings)?;
+        let law = LawState {
+            lambda: params.dof.map(|d| d.lambda),
+            k: params.dof.map(|d| d.k),
+            phi: params.dof.map(|d| d.phi),
+            gamma: params.dof.map(|d| d.gamma),
+            m0: *nominal.mass_matrix(),
+            theta: [*approximator.consequents(); 6],
+            xi: [[0.0; MAX_RULES]; 6],
         };
-        let approximator = gaussian_grid(names, settings.sigma_mf, 1.0, |_| 0.0)?;
         Ok(Self {
             params,
             settings,
-            m0: *nominal.mass_matrix(),
-            theta: [*approximator.consequents(); 6],
             approximator,
+            law,
             last: AnfsgaDiagnostics::default(),
         })
     }
@@ -391,7 +533,7 @@ impl AnfsgaController {
 
     /// The consequents θ_j of approximator `j` (the first 25 entries are used).
     pub fn consequents(&self, j: usize) -> &[f64; MAX_RULES] {
-        &self.theta[j]
+        &self.law.theta[j]
     }
 }
 
@@ -405,88 +547,202 @@ impl Controller for AnfsgaController {
     }
 
     fn reset(&mut self) {
-        self.theta = [*self.approximator.consequents(); 6];
+        self.law.theta = [*self.approximator.consequents(); 6];
         self.last = AnfsgaDiagnostics::default();
     }
 
-    // The law is written per DOF j over parallel arrays, as the equations are.
-    #[allow(clippy::needless_range_loop)]
     fn control(&mut self, t: f64, m: &Measurement, reference: &dyn Reference) -> ControlOutput {
-        let st = &self.settings;
-        let dt = st.period;
-        // 1.–3. Kinematics at the measured attitude, errors, sliding variables s = ė + λe.
-        let lambda = std::array::from_fn(|j| self.params.dof[j].lambda);
-        let att = Attitude::new_fast(m.eta[3], m.eta[4], m.eta[5]);
-        let frame = SlidingFrame::new(att, m, reference.at(t), lambda);
-        let s = *frame.s();
-        // 4. Fuzzy approximators: ξ_j and f̂ (centre-average defuzzification, θᵀξ).
-        let mut firing = [Firing {
-            xi: [0.0; MAX_RULES],
-            len: 0,
-        }; 6];
-        let mut f_hat = [0.0; 6];
-        match st.inputs {
-            ApproximatorInputs::BodyState => {
-                let raw = body_state_inputs(m);
-                let mut a_hat = [0.0; 6];
-                for j in 0..6 {
-                    let sc = st.input_scale[j];
-                    firing[j] = self
-                        .approximator
-                        .firing([raw[j][0] / sc[0], raw[j][1] / sc[1]]);
-                    a_hat[j] = firing[j].weighted(&self.theta[j]);
-                }
-                // f̂ = J̇ν + J â (kinematics only).
-                f_hat = frame.lumped_estimate(&a_hat);
-            }
-            ApproximatorInputs::Errors => {
-                let (e, e_dot) = (frame.e(), frame.e_dot());
-                for j in 0..6 {
-                    let sc = st.input_scale[j];
-                    firing[j] = self.approximator.firing([e[j] / sc[0], e_dot[j] / sc[1]]);
-                    f_hat[j] = firing[j].weighted(&self.theta[j]);
-                }
-            }
-        }
-        // 5.–6. Fuzzy switching term and desired earth-frame acceleration.
-        let mut u_fs = [0.0; 6];
-        let mut a = frame.reaching_acceleration();
-        for j in 0..6 {
-            let d = self.params.dof[j];
-            u_fs[j] = d.k * st.switching.output([s[j] / d.phi]);
-            a[j] = a[j] - f_hat[j] + u_fs[j];
-        }
-        // 7. τ = M₀ J⁻¹ a.
-        let tau_raw = frame.demand(&self.m0, &a);
-        // 8. Direction-preserving saturation (a non-finite demand becomes zero, flagged).
-        let (tau, rho, saturated) = saturate_demand(&tau_raw, &st.tau_max);
-        // 9. Conditional integration: θ adapts only on unsaturated steps.
-        if !saturated {
-            let drive = match st.inputs {
-                ApproximatorInputs::BodyState => frame.adaptation_drive(),
-                ApproximatorInputs::Errors => s,
-            };
-            let (sigma, bound) = (st.sigma, st.theta_max);
-            for j in 0..6 {
-                let g = self.params.dof[j].gamma;
-                let th = &mut self.theta[j];
-                for (rr, xi) in firing[j].as_slice().iter().enumerate() {
-                    let next = th[rr] - dt * g * (drive[j] * xi + sigma * th[rr]);
-                    th[rr] = next.clamp(-bound, bound);
-                }
-            }
-        }
+        let out = self.law.step(
+            &self.settings,
+            &self.approximator,
+            &m.eta,
+            &m.nu,
+            reference.at(t),
+        );
         self.last = AnfsgaDiagnostics {
-            s,
-            f_hat,
-            u_fs,
-            rho,
+            s: out.s,
+            f_hat: out.f_hat,
+            u_fs: out.u_fs,
+            rho: out.rho,
         };
         ControlOutput {
-            input: ControlInput::Generalized(tau),
-            saturated,
+            input: ControlInput::Generalized(out.tau),
+            saturated: out.saturated,
         }
     }
+}
+
+/// `T::LANES` ANFSGA controllers in the lanes of one: each lane has its own parameters
+/// (λ_j, K_j, φ_j, γ_j), its own M₀ and its own consequents θ; the settings (and so the rule
+/// bases) are shared. One [`AnfsgaLanes::control`] is one control step of every lane, and
+/// lane i computes, bit for bit, what [`AnfsgaController::control`] of the controller it was
+/// packed from computes on lane i's measurement (the step is the same generic code; the
+/// Gaussians' `f64::exp` is called lane by lane).
+///
+/// ```
+/// use auv_core::{Eta, ReferencePoint, Tau};
+/// use auvlab_simd::{F64x4, Mask as _, Real as _};
+/// use baselines::anfsga::{AnfsgaController, AnfsgaLanes, AnfsgaParams, AnfsgaSettings};
+///
+/// let nominal = auv_dynamics::Remus::prestero();
+/// let settings = AnfsgaSettings::new(0.01, Tau::repeat(1e5));
+/// let one = AnfsgaController::new(AnfsgaParams::default(), settings, &nominal)?;
+/// let mut lanes = AnfsgaLanes::<F64x4>::new(&[&one, &one, &one, &one])?;
+/// let rp = ReferencePoint {
+///     eta: Eta::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+///     eta_dot: Eta::zeros(),
+///     eta_ddot: Eta::zeros(),
+/// };
+/// let zero = auv_core::Vec6Of::<F64x4>::zeros();
+/// let (tau, saturated) = lanes.control(0.0, &zero, &zero, &rp);
+/// assert!(tau[0].lane(3) > 0.0 && !saturated.any());
+/// # Ok::<(), baselines::BaselineError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct AnfsgaLanes<T: Real> {
+    settings: AnfsgaSettings,
+    approximator: RuleBase<2>,
+    law: LawState<T>,
+}
+
+impl<T: Real> AnfsgaLanes<T> {
+    /// Packs `T::LANES` controllers, lane i from `controllers[i]` with its parameters and
+    /// its current consequents θ.
+    ///
+    /// # Errors
+    /// [`BaselineError::Invalid`] naming `controllers` unless there are `T::LANES`
+    /// controllers, or the first setting (`controllers[i].settings.<field>`) in which a
+    /// controller differs from `controllers[0]` (the lanes share their settings).
+    pub fn new(controllers: &[&AnfsgaController]) -> Result<Self, BaselineError> {
+        if controllers.len() != T::LANES {
+            return Err(BaselineError::invalid(
+                "controllers",
+                controllers.len() as f64,
+                "must hold one controller per lane",
+            ));
+        }
+        let first = controllers[0];
+        for (i, c) in controllers.iter().enumerate().skip(1) {
+            if let Some((field, value)) = settings_difference(&first.settings, &c.settings) {
+                return Err(BaselineError::invalid(
+                    format!("controllers[{i}].settings.{field}"),
+                    value,
+                    "must equal controllers[0]'s (the lanes share their settings)",
+                ));
+            }
+        }
+        let pack6 = |f: &dyn Fn(&LawState<f64>) -> [f64; 6]| -> [T; 6] {
+            std::array::from_fn(|j| T::from_fn(|i| f(&controllers[i].law)[j]))
+        };
+        let law = LawState {
+            lambda: pack6(&|l| l.lambda),
+            k: pack6(&|l| l.k),
+            phi: pack6(&|l| l.phi),
+            gamma: pack6(&|l| l.gamma),
+            m0: Mat6Of::<T>::from_fn(|r, c| T::from_fn(|i| controllers[i].law.m0[(r, c)])),
+            theta: std::array::from_fn(|j| {
+                std::array::from_fn(|rr| T::from_fn(|i| controllers[i].law.theta[j][rr]))
+            }),
+            xi: [[T::zero(); MAX_RULES]; 6],
+        };
+        Ok(Self {
+            settings: first.settings.clone(),
+            approximator: first.approximator.clone(),
+            law,
+        })
+    }
+
+    /// One control step of every lane at time `t`, with lane i's measured pose `eta` and
+    /// velocity `nu`, against the reference point `reference` shared by all lanes (the law
+    /// does not read `t`). Returns τ (saturated) and the mask of the lanes that saturated:
+    /// lane i is, bit for bit, [`AnfsgaController::control`] of controller i on lane i's
+    /// measurement. Allocates nothing.
+    #[inline(always)]
+    pub fn control(
+        &mut self,
+        t: f64,
+        eta: &Vec6Of<T>,
+        nu: &Vec6Of<T>,
+        reference: &ReferencePoint,
+    ) -> (Vec6Of<T>, T::Mask) {
+        let _ = t;
+        let out = self
+            .law
+            .step(&self.settings, &self.approximator, eta, nu, *reference);
+        (out.tau, out.saturated)
+    }
+
+    /// The control period (s), the same for every lane.
+    pub fn period(&self) -> f64 {
+        self.settings.period
+    }
+
+    /// Every lane's consequents back to their initial values (as [`Controller::reset`]).
+    pub fn reset(&mut self) {
+        self.law.theta = [self.approximator.consequents().map(T::splat); 6];
+    }
+
+    /// The shared settings.
+    pub fn settings(&self) -> &AnfsgaSettings {
+        &self.settings
+    }
+
+    /// The consequents θ_j of approximator `j`, one per lane (the first 25 entries are used).
+    pub fn consequents(&self, j: usize) -> &[T; MAX_RULES] {
+        &self.law.theta[j]
+    }
+}
+
+impl<T: Real> auv_core::LaneController<T> for AnfsgaLanes<T> {
+    fn period(&self) -> f64 {
+        self.settings.period
+    }
+
+    #[inline(always)]
+    fn control_lanes(
+        &mut self,
+        t: f64,
+        eta: &Vec6Of<T>,
+        nu: &Vec6Of<T>,
+        reference: &ReferencePoint,
+    ) -> (Vec6Of<T>, T::Mask) {
+        self.control(t, eta, nu, reference)
+    }
+}
+
+/// The first field in which `b` differs from `a` and `b`'s value there (NaN for a field
+/// that is not a number), or `None` when they are equal.
+fn settings_difference(a: &AnfsgaSettings, b: &AnfsgaSettings) -> Option<(String, f64)> {
+    if a.period.to_bits() != b.period.to_bits() {
+        return Some(("period".into(), b.period));
+    }
+    if let Some(i) = (0..6).find(|&i| a.tau_max[i].to_bits() != b.tau_max[i].to_bits()) {
+        return Some((format!("tau_max[{i}]"), b.tau_max[i]));
+    }
+    if a.inputs != b.inputs {
+        return Some(("inputs".into(), f64::NAN));
+    }
+    for (field, x, y) in [
+        ("sigma_mf", a.sigma_mf, b.sigma_mf),
+        ("sigma", a.sigma, b.sigma),
+        ("theta_max", a.theta_max, b.theta_max),
+    ] {
+        if x.to_bits() != y.to_bits() {
+            return Some((field.into(), y));
+        }
+    }
+    for j in 0..6 {
+        for k in 0..2 {
+            if a.input_scale[j][k].to_bits() != b.input_scale[j][k].to_bits() {
+                return Some((format!("input_scale[{j}][{k}]"), b.input_scale[j][k]));
+            }
+        }
+    }
+    if a.switching != b.switching {
+        return Some(("switching".into(), f64::NAN));
+    }
+    // A field this list does not know yet.
+    (a != b).then(|| ("(a setting)".into(), f64::NAN))
 }
 
 #[cfg(test)]

@@ -13,10 +13,11 @@ use crate::closed_loop::{
 };
 use crate::controllers::{ControllerKind, ControllerParams};
 use crate::{ExperimentError, Protocol, Trajectory};
-use auv_core::{Controller, NoDisturbance, Tau};
+use auv_core::{Controller, LaneController, NoDisturbance, Tau};
 use auv_dynamics::Remus;
 use auv_sim::{LaneCase, run_closed_loop_lanes};
 use auvlab_simd::F64x4;
+use baselines::anfsga::AnfsgaLanes;
 use disturbances::{DisturbanceConfig, DisturbanceSet, Preset};
 use smc_controller::AnsLanes;
 
@@ -264,6 +265,17 @@ impl Case {
         run_ans_lanes(self, lanes, bounds).map_err(Into::into)
     }
 
+    /// [`Case::run_ans_lanes`] for four ANFSGA controllers: each lane's result bit for bit
+    /// [`Case::run_bounded`]'s (or [`Case::run`]'s without a bound) for that lane's
+    /// controller, in an AVX2 build on CPUs that have it.
+    pub fn run_anfsga_lanes(
+        &self,
+        lanes: &mut AnfsgaLanes<F64x4>,
+        bounds: &[Option<CostBound>],
+    ) -> Result<Vec<BoundedRun>, ExperimentError> {
+        run_anfsga_lanes(self, lanes, bounds).map_err(Into::into)
+    }
+
     /// Builds controller `name` with `params` and runs it through the case (no observer).
     pub fn evaluate(
         &self,
@@ -290,15 +302,24 @@ auvlab_simd::avx2_dispatch! {
         case: &Case,
         lanes: &mut AnsLanes<F64x4>,
         bounds: &[Option<CostBound>],
-    ) -> Result<Vec<BoundedRun>, auv_sim::SimError> => run_ans_lanes_avx2, run_ans_lanes_portable;
+    ) -> Result<Vec<BoundedRun>, auv_sim::SimError> => run_ans_lanes_avx2, run_lanes_portable;
 }
 
-/// The portable body of [`run_ans_lanes`]: everything it calls inlines into it, so the AVX2
-/// build compiles the whole batched step with AVX2.
+auvlab_simd::avx2_dispatch! {
+    /// [`Case::run_anfsga_lanes`], in the AVX2 build where the CPU has AVX2.
+    fn run_anfsga_lanes(
+        case: &Case,
+        lanes: &mut AnfsgaLanes<F64x4>,
+        bounds: &[Option<CostBound>],
+    ) -> Result<Vec<BoundedRun>, auv_sim::SimError> => run_anfsga_lanes_avx2, run_lanes_portable;
+}
+
+/// The portable body of [`run_ans_lanes`] and [`run_anfsga_lanes`]: everything it calls
+/// inlines into it, so the AVX2 build compiles the whole batched step with AVX2.
 #[inline(always)]
-fn run_ans_lanes_portable(
+fn run_lanes_portable<C: LaneController<F64x4>>(
     case: &Case,
-    lanes: &mut AnsLanes<F64x4>,
+    lanes: &mut C,
     bounds: &[Option<CostBound>],
 ) -> Result<Vec<BoundedRun>, auv_sim::SimError> {
     match &case.disturbance {

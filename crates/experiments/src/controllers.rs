@@ -279,10 +279,7 @@ impl ControllerParams {
         let kind = self.kind();
         Ok(match self {
             Self::Ans(p) => Box::new(ans_controller(p, nominal, step, tau_max)?),
-            Self::Anfsga(p) => Box::new(
-                AnfsgaController::new(*p, AnfsgaSettings::new(step, tau_max), nominal)
-                    .map_err(|e| rejected(kind, e))?,
-            ),
+            Self::Anfsga(p) => Box::new(anfsga_controller(p, nominal, step, tau_max)?),
             Self::Anfsmc(p) => Box::new(
                 AnfsmcController::new(*p, AnfsmcSettings::new(step, tau_max), nominal)
                     .map_err(|e| rejected(kind, e))?,
@@ -314,6 +311,18 @@ pub(crate) fn ans_controller(
 ) -> Result<AnsController, ExperimentError> {
     AnsController::new(*params, AnsSettings::new(step, tau_max), nominal)
         .map_err(|e| rejected(ControllerKind::Ans, e))
+}
+
+/// The ANFSGA controller of `params` as [`ControllerParams::build`] builds it (the concrete
+/// type, for the lane-batched evaluation of a tuning population).
+pub(crate) fn anfsga_controller(
+    params: &AnfsgaParams,
+    nominal: &Remus,
+    step: f64,
+    tau_max: Tau,
+) -> Result<AnfsgaController, ExperimentError> {
+    AnfsgaController::new(*params, AnfsgaSettings::new(step, tau_max), nominal)
+        .map_err(|e| rejected(ControllerKind::Anfsga, e))
 }
 
 /// The complete parameter table controller `name` runs with, given the (possibly partial or

@@ -19,8 +19,12 @@
 use crate::ExperimentError;
 use crate::case::Case;
 use crate::closed_loop::{BoundedRun, CostBound, FAIL_COST_SCALE, RunResult, check_run};
-use crate::controllers::{ControllerKind, ControllerParams, TunableSpace, ans_controller};
+use crate::controllers::{
+    ControllerKind, ControllerParams, TunableSpace, anfsga_controller, ans_controller,
+};
+use auv_core::Controller;
 use auvlab_simd::{F64x4, Real as _};
+use baselines::anfsga::{AnfsgaController, AnfsgaLanes};
 use metaheuristics::study::{Algorithm, AlgorithmConfig};
 use metaheuristics::{
     BestSoFar, Bounds, Budget, Checkpoint, Control, Evaluated, Evaluation, Executor,
@@ -183,12 +187,68 @@ impl<'a> TuningProblem<'a> {
     }
 }
 
+/// A controller whose population [`TuningProblem::evaluate_in_lanes`] runs in lanes.
+trait LaneKind {
+    /// One candidate's controller.
+    type One: Controller + Clone + Send + Sync;
+    /// Candidate `params`' controller on `case`, checked for the run (`None`: rejected, or
+    /// not this kind's parameters).
+    fn build(params: &ControllerParams, case: &Case) -> Option<Self::One>;
+    /// Four candidates' runs of `case` in the lanes of one batch (`None`: an error, which
+    /// checked controllers do not raise).
+    fn run(
+        case: &Case,
+        ctrls: [&Self::One; 4],
+        bounds: &[Option<CostBound>],
+    ) -> Option<Vec<BoundedRun>>;
+}
+
+/// A [`LaneKind`] for the controller of `ControllerParams::$variant`: built by `$build`,
+/// checked for the run, packed into `$lanes` and run by `Case::$run`.
+macro_rules! lane_kind {
+    ($(#[$m:meta])* $kind:ident: $variant:ident, $one:ty, $lanes:ident, $build:ident, $run:ident) => {
+        $(#[$m])*
+        struct $kind;
+
+        impl LaneKind for $kind {
+            type One = $one;
+
+            fn build(params: &ControllerParams, case: &Case) -> Option<$one> {
+                let ControllerParams::$variant(p) = params else {
+                    return None;
+                };
+                $build(p, &case.nominal, case.settings.control_period(), case.tau_max)
+                    .ok()
+                    .filter(|ctrl| check_run(ctrl, &case.settings).is_ok())
+            }
+
+            fn run(
+                case: &Case,
+                ctrls: [&$one; 4],
+                bounds: &[Option<CostBound>],
+            ) -> Option<Vec<BoundedRun>> {
+                let mut lanes = $lanes::<F64x4>::new(&ctrls).ok()?;
+                case.$run(&mut lanes, bounds).ok()
+            }
+        }
+    };
+}
+
+lane_kind! {
+    /// ANS in lanes ([`Case::run_ans_lanes`]).
+    AnsKind: Ans, AnsController, AnsLanes, ans_controller, run_ans_lanes
+}
+lane_kind! {
+    /// ANFSGA in lanes ([`Case::run_anfsga_lanes`]).
+    AnfsgaKind: Anfsga, AnfsgaController, AnfsgaLanes, anfsga_controller, run_anfsga_lanes
+}
+
 /// One candidate's progress through the cases of a lane-batched evaluation.
-struct Candidate {
+struct Candidate<C> {
     /// The candidate's bound (`None`: exact evaluation).
     bound: Option<f64>,
     /// Its controller on each case.
-    controllers: Vec<AnsController>,
+    controllers: Vec<C>,
     /// The sum of the costs of its completed runs, in case order (bounded candidates).
     prefix: f64,
     /// The next case a bounded candidate runs (its cases run one per round, in order).
@@ -230,46 +290,49 @@ impl TuningProblem<'_> {
         bounds: &[Option<f64>],
         parallel: bool,
     ) -> Option<Vec<Evaluated>> {
-        if !self.lanes || self.space.kind != ControllerKind::Ans {
-            return None;
+        match (self.lanes, self.space.kind) {
+            (true, ControllerKind::Ans) => Some(self.lanes_of::<AnsKind>(xs, bounds, parallel)),
+            (true, ControllerKind::Anfsga) => {
+                Some(self.lanes_of::<AnfsgaKind>(xs, bounds, parallel))
+            }
+            _ => None,
         }
+    }
+
+    /// [`TuningProblem::evaluate_in_lanes`] for controllers of kind `K`.
+    fn lanes_of<K: LaneKind>(
+        &self,
+        xs: &[f64],
+        bounds: &[Option<f64>],
+        parallel: bool,
+    ) -> Vec<Evaluated> {
         let d = self.bounds.dim();
         let n_cases = self.cases.len();
         let divisor = n_cases as f64;
-        let mut candidates: Vec<Candidate> = xs
-            .chunks_exact(d)
-            .zip(bounds)
-            .map(|(x, &bound)| {
-                let mut c = Candidate {
-                    bound,
-                    controllers: Vec::with_capacity(n_cases),
-                    prefix: 0.0,
-                    next: 0,
-                    runs: vec![None; n_cases],
-                    result: None,
-                };
-                let built = match self.space.decode(x) {
-                    Ok(ControllerParams::Ans(p)) => self.cases.iter().try_for_each(|case| {
-                        let ctrl = ans_controller(
-                            &p,
-                            &case.nominal,
-                            case.settings.control_period(),
-                            case.tau_max,
-                        )
-                        .ok()
-                        .filter(|ctrl| check_run(ctrl, &case.settings).is_ok())
-                        .ok_or(())?;
-                        c.controllers.push(ctrl);
-                        Ok(())
-                    }),
-                    _ => Err(()),
-                };
-                if built.is_err() {
-                    c.result = Some(Evaluated::Exact(REJECTED_COST));
-                }
-                c
-            })
-            .collect();
+        let build = |(x, &bound): (&[f64], &Option<f64>)| {
+            let controllers = self.space.decode(x).ok().and_then(|p| {
+                self.cases
+                    .iter()
+                    .map(|case| K::build(&p, case))
+                    .collect::<Option<Vec<_>>>()
+            });
+            Candidate {
+                bound,
+                result: controllers
+                    .is_none()
+                    .then_some(Evaluated::Exact(REJECTED_COST)),
+                controllers: controllers.unwrap_or_default(),
+                prefix: 0.0,
+                next: 0,
+                runs: vec![None; n_cases],
+            }
+        };
+        // Building a controller can cost a fair part of a run (ANFSGA's): in parallel too.
+        let mut candidates: Vec<Candidate<K::One>> = if parallel {
+            xs.par_chunks_exact(d).zip(bounds).map(build).collect()
+        } else {
+            xs.chunks_exact(d).zip(bounds).map(build).collect()
+        };
         for round in 0.. {
             // Who runs which case this round, case by case in candidate order.
             let mut wanted: Vec<Vec<usize>> = vec![Vec::new(); n_cases];
@@ -308,20 +371,16 @@ impl TuningProblem<'_> {
             if tasks.is_empty() {
                 break;
             }
-            let rule = |c: &Candidate| c.bound.map(|b| CostBound::new(b, c.prefix, divisor));
+            let rule =
+                |c: &Candidate<K::One>| c.bound.map(|b| CostBound::new(b, c.prefix, divisor));
             let run_task = |task: &LaneTask| -> Vec<Option<BoundedRun>> {
                 match *task {
                     LaneTask::Lanes { case, members } => {
                         let ctrls = members.map(|i| &candidates[i].controllers[case]);
                         let lane_bounds = members.map(|i| rule(&candidates[i]));
-                        match AnsLanes::<F64x4>::new(&ctrls) {
-                            Ok(mut lanes) => {
-                                match self.cases[case].run_ans_lanes(&mut lanes, &lane_bounds) {
-                                    Ok(runs) => runs.into_iter().map(Some).collect(),
-                                    Err(_) => vec![None; F64x4::LANES],
-                                }
-                            }
-                            Err(_) => vec![None; F64x4::LANES],
+                        match K::run(&self.cases[case], ctrls, &lane_bounds) {
+                            Some(runs) => runs.into_iter().map(Some).collect(),
+                            None => vec![None; F64x4::LANES],
                         }
                     }
                     LaneTask::One { case, member } => {
@@ -338,7 +397,10 @@ impl TuningProblem<'_> {
                 }
             };
             let outcomes: Vec<Vec<Option<BoundedRun>>> = if parallel && tasks.len() > 1 {
-                tasks.par_iter().map(run_task).collect()
+                // One task per job: a round has few tasks of unequal length (a batch costs
+                // about 2.5 single runs), and rayon's default splitting would leave a thread
+                // idle while another works through a run of batches.
+                tasks.par_iter().with_max_len(1).map(run_task).collect()
             } else {
                 tasks.iter().map(run_task).collect()
             };
@@ -370,17 +432,15 @@ impl TuningProblem<'_> {
                 }
             }
         }
-        Some(
-            candidates
-                .into_iter()
-                .map(|c| {
-                    c.result.unwrap_or_else(|| {
-                        let runs: Vec<RunResult> = c.runs.into_iter().flatten().collect();
-                        Evaluated::Exact(mean_cost(&runs))
-                    })
+        candidates
+            .into_iter()
+            .map(|c| {
+                c.result.unwrap_or_else(|| {
+                    let runs: Vec<RunResult> = c.runs.into_iter().flatten().collect();
+                    Evaluated::Exact(mean_cost(&runs))
                 })
-                .collect(),
-        )
+            })
+            .collect()
     }
 }
 

@@ -1,4 +1,5 @@
-//! An ANS tuning population evaluated in lanes equals the one-run evaluation bit for bit:
+//! An ANS or ANFSGA tuning population evaluated in lanes equals the one-run evaluation bit
+//! for bit:
 //! exact costs, bound-aware costs ("at least" included), the simulation counters, on the AVX2
 //! path and on the portable one; and whole tuning runs give the same results with and
 //! without lanes.
@@ -39,8 +40,8 @@ fn bits(e: &[Evaluated]) -> Vec<(bool, u64)> {
         .collect()
 }
 
-fn check(cases: &[Case], n: usize, seed: u64) {
-    let space = TunableSpace::of("ans").unwrap();
+fn check(controller: &str, cases: &[Case], n: usize, seed: u64) {
+    let space = TunableSpace::of(controller).unwrap();
     let xs = population(&space, n, seed);
     let lanes = TuningProblem::new(cases, space.clone()).unwrap();
     let one = TuningProblem::new(cases, space.clone())
@@ -99,10 +100,20 @@ fn case(seed: u64, duration: f64, step: f64) -> Case {
 #[test]
 fn lanes_equal_one_runs_on_a_population() {
     let cases = [case(101, 6.0, 0.01), case(102, 6.0, 0.05)];
-    check(&cases, 23, 0x5eed);
+    check("ans", &cases, 23, 0x5eed);
     // The portable path gives the same bits.
     auvlab_simd::force_portable(true);
-    check(&cases, 9, 0xbeef);
+    check("ans", &cases, 9, 0xbeef);
+    auvlab_simd::force_portable(false);
+}
+
+#[test]
+fn anfsga_lanes_equal_one_runs_on_a_population() {
+    // ANFSGA is harder to upset than ANS: at 0.08 s many candidates leave the envelope.
+    let cases = [case(101, 4.0, 0.01), case(102, 4.0, 0.08)];
+    check("anfsga", &cases, 14, 0xfa11);
+    auvlab_simd::force_portable(true);
+    check("anfsga", &cases, 9, 0xcafe);
     auvlab_simd::force_portable(false);
 }
 
@@ -111,8 +122,13 @@ fn lanes_equal_one_runs_on_a_population() {
 type Outcome = (Vec<u64>, Vec<u64>, u64, u64, (u64, u64, u64));
 
 /// A short bound-aware optimisation of `solver` on `cases`, with or without lanes.
-fn optimise<S: metaheuristics::Solver + Clone>(cases: &[Case], solver: S, lanes: bool) -> Outcome {
-    let space = TunableSpace::of("ans").unwrap();
+fn optimise<S: metaheuristics::Solver + Clone>(
+    controller: &str,
+    cases: &[Case],
+    solver: S,
+    lanes: bool,
+) -> Outcome {
+    let space = TunableSpace::of(controller).unwrap();
     let p = TuningProblem::new(cases, space).unwrap().with_lanes(lanes);
     let r = metaheuristics::Executor::new(&p, solver, 9)
         .budget(metaheuristics::Budget::Iterations(3))
@@ -135,14 +151,26 @@ fn optimise<S: metaheuristics::Solver + Clone>(cases: &[Case], solver: S, lanes:
 fn whole_optimisations_are_the_same_with_and_without_lanes() {
     // Two cases, one at a coarse step where many candidates leave the envelope.
     let cases = [case(101, 4.0, 0.01), case(102, 4.0, 0.05)];
-    let igwo = |l| optimise(&cases, metaheuristics::IgwoDlh::default(), l);
+    let igwo = |l| optimise("ans", &cases, metaheuristics::IgwoDlh::default(), l);
     let with = igwo(true);
     assert!(with.4.2 > 0, "some runs stop at their bound");
     assert_eq!(with, igwo(false), "I-GWO-DLH");
-    let hgwo = |l| optimise(&cases, metaheuristics::HgwoSa::default(), l);
+    let hgwo = |l| optimise("ans", &cases, metaheuristics::HgwoSa::default(), l);
     assert_eq!(hgwo(true), hgwo(false), "HGWO-SA (IGWO)");
-    let pso = |l| optimise(&cases, metaheuristics::Pso::default(), l);
+    let pso = |l| optimise("ans", &cases, metaheuristics::Pso::default(), l);
     assert_eq!(pso(true), pso(false), "PSO");
-    let ga = |l| optimise(&cases, metaheuristics::Ga::default(), l);
+    let ga = |l| optimise("ans", &cases, metaheuristics::Ga::default(), l);
     assert_eq!(ga(true), ga(false), "GA");
+}
+
+#[test]
+fn anfsga_optimisations_are_the_same_with_and_without_lanes() {
+    let cases = [case(101, 3.0, 0.01), case(102, 3.0, 0.08)];
+    // ANFSGA's own optimiser (exact evaluations), and a bound-aware one.
+    let ga = |l| optimise("anfsga", &cases, metaheuristics::Ga::default(), l);
+    assert_eq!(ga(true), ga(false), "GA");
+    let igwo = |l| optimise("anfsga", &cases, metaheuristics::IgwoDlh::default(), l);
+    let with = igwo(true);
+    assert!(with.4.2 > 0, "some runs stop at their bound");
+    assert_eq!(with, igwo(false), "I-GWO-DLH");
 }

@@ -1,93 +1,15 @@
 //! `AnsLanes` against `AnsController`: every lane, every step, bit for bit.
 
-use auv_core::{
-    ControlInput, Controller, Eta, Measurement, Nu, ParamVector, Reference, ReferencePoint, Tau,
-    Vec6Of,
-};
+use auv_core::{ControlInput, Controller, Measurement, Tau, Vec6Of};
 use auv_dynamics::Remus;
+use auv_sim::testing::{
+    At, TestRng, bound_params, lane_measurement, moving_reference_point, random_params,
+};
 use auvlab_simd::{F64x4, Mask, Real};
 use smc_controller::{AnsController, AnsLanes, AnsParams, AnsSettings, RbfInputs, RobustTerm};
 
-/// A reference that is one given point.
-struct At(ReferencePoint);
-impl Reference for At {
-    fn at(&self, _t: f64) -> ReferencePoint {
-        self.0
-    }
-    fn duration(&self) -> f64 {
-        1.0
-    }
-    fn name(&self) -> &str {
-        "at"
-    }
-}
-
-/// xorshift64 in [0, 1).
-struct Rng(u64);
-impl Rng {
-    fn u(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn sym(&mut self) -> f64 {
-        2.0 * self.u() - 1.0
-    }
-}
-
-/// Random parameters within `AnsParams`' bounds (uniform in the encoded space).
-fn random_params(rng: &mut Rng) -> AnsParams {
-    let v: Vec<f64> = AnsParams::bounds()
-        .iter()
-        .map(|b| {
-            let (lo, hi) = b.encoded();
-            b.decode(lo + rng.u() * (hi - lo))
-        })
-        .collect();
-    AnsParams::from_vector(&v).unwrap()
-}
-
-/// Every parameter at a bound: `upper` gives clamped, extreme gains.
-fn bound_params(upper: bool) -> AnsParams {
-    let v: Vec<f64> = AnsParams::bounds()
-        .iter()
-        .map(|b| if upper { b.upper } else { b.lower })
-        .collect();
-    AnsParams::from_vector(&v).unwrap()
-}
-
-fn reference_point(t: f64) -> ReferencePoint {
-    let (s, c) = (0.3 * t).sin_cos();
-    ReferencePoint {
-        eta: Eta::new(t, 2.0 * s, 0.5 * c, 0.05 * s, -0.1 * c, 0.2 * t + 3.0),
-        eta_dot: Eta::new(1.0, 0.6 * c, -0.15 * s, 0.015 * c, 0.03 * s, 0.2),
-        eta_ddot: Eta::new(0.0, -0.18 * s, -0.045 * c, -0.0045 * s, 0.009 * c, 0.0),
-    }
-}
-
-/// Lane i's measurement at step k: near the reference, lane 1 farther off (saturating
-/// now and then), lane 2 with NaN, ∞ and huge values now and then.
-fn measurement(rng: &mut Rng, rp: &ReferencePoint, lane: usize, k: usize) -> Measurement {
-    let amp = [0.02, 0.6, 0.05, 0.1][lane];
-    let mut eta = rp.eta + Eta::from_fn(|_, _| amp * rng.sym());
-    let mut nu = Nu::from_fn(|_, _| amp * rng.sym());
-    nu[0] += 1.0;
-    if lane == 1 && k.is_multiple_of(7) {
-        eta[5] += 3.0 * rng.sym();
-    }
-    if lane == 2 {
-        match k % 41 {
-            5 => eta[4] = f64::NAN,
-            11 => nu[1] = 1e200,
-            17 => eta[5] = f64::INFINITY,
-            23 => nu[3] = f64::NAN,
-            29 => eta[0] = -1e300,
-            _ => {}
-        }
-    }
-    Measurement { eta, nu }
-}
+/// Lane 1 farther off (saturating now and then).
+const AMPLITUDE: [f64; 4] = [0.02, 0.6, 0.05, 0.1];
 
 fn force(out: &auv_core::ControlOutput) -> Tau {
     match out.input {
@@ -101,8 +23,8 @@ fn force(out: &auv_core::ControlOutput) -> Tau {
 /// projection radius while another lane's was inside it.
 fn lanes_match_scalar(settings: AnsSettings, steps: usize, seed: u64) -> (usize, usize) {
     let remus = Remus::prestero();
-    let mut rng = Rng(seed);
-    let params = [
+    let mut rng = TestRng(seed);
+    let params: [AnsParams; 4] = [
         random_params(&mut rng),
         bound_params(true),
         random_params(&mut rng),
@@ -120,8 +42,10 @@ fn lanes_match_scalar(settings: AnsSettings, steps: usize, seed: u64) -> (usize,
     let mut saturated_steps = [0usize; 4];
     for k in 0..steps {
         let t = k as f64 * dt;
-        let rp = reference_point(t);
-        let ms: Vec<Measurement> = (0..4).map(|i| measurement(&mut rng, &rp, i, k)).collect();
+        let rp = moving_reference_point(t);
+        let ms: Vec<Measurement> = (0..4)
+            .map(|i| lane_measurement(&mut rng, &rp, AMPLITUDE, i, k))
+            .collect();
         let eta = Vec6Of::<F64x4>::from_fn(|r, _| F64x4::from_fn(|i| ms[i].eta[r]));
         let nu = Vec6Of::<F64x4>::from_fn(|r, _| F64x4::from_fn(|i| ms[i].nu[r]));
         let (tau, sat) = lanes.control(t, &eta, &nu, &rp);
@@ -210,11 +134,11 @@ fn one_lane_is_the_controller() {
     let remus = Remus::prestero();
     let mut a = AnsController::new(AnsParams::default(), base(), &remus).unwrap();
     let mut lanes = AnsLanes::<f64>::new(&[&a]).unwrap();
-    let mut rng = Rng(99);
+    let mut rng = TestRng(99);
     for k in 0..300 {
         let t = 0.01 * k as f64;
-        let rp = reference_point(t);
-        let m = measurement(&mut rng, &rp, 2, k);
+        let rp = moving_reference_point(t);
+        let m = lane_measurement(&mut rng, &rp, AMPLITUDE, 2, k);
         let (tau, sat) = lanes.control(t, &m.eta, &m.nu, &rp);
         let out = a.control(t, &m, &At(rp));
         assert_eq!(tau.map(f64::to_bits), force(&out).map(f64::to_bits), "{k}");

@@ -28,6 +28,7 @@ mod rule_base;
 
 pub use membership::{Shape, gaussian, triangle};
 pub use partition::{Partition, default_set_names};
+pub(crate) use rule_base::weighted;
 pub use rule_base::{Firing, Rule, RuleBase};
 
 use crate::BaselineError;
@@ -66,11 +67,16 @@ fn fuzzy_err(field: impl Into<String>, message: impl Into<String>) -> BaselineEr
 /// centre-average defuzzification interpolates linearly between them: the output is exactly
 /// sat(σ̄) = clamp(σ̄, −1, 1). It is built as a rule base anyway so that nonlinear rule tables
 /// can be configured (test `switching_rule_base_is_sat`).
+///
+/// Built and validated once per process (every ANFSGA controller's settings hold one).
 pub fn switching_rule_base() -> RuleBase<1> {
-    let p = Partition::uniform("s_over_phi", Shape::Triangular, 7, (-1.0, 1.0), None)
-        .expect("the switching partition is valid");
-    let centres: Vec<f64> = p.centres().to_vec();
-    RuleBase::grid([p], |[k]| centres[k]).expect("the switching rule base is valid")
+    static BASE: std::sync::LazyLock<RuleBase<1>> = std::sync::LazyLock::new(|| {
+        let p = Partition::uniform("s_over_phi", Shape::Triangular, 7, (-1.0, 1.0), None)
+            .expect("the switching partition is valid");
+        let centres: Vec<f64> = p.centres().to_vec();
+        RuleBase::grid([p], |[k]| centres[k]).expect("the switching rule base is valid")
+    });
+    BASE.clone()
 }
 
 /// The 5 × 5 Gaussian grid of ANFSGA and ANFSMC on two normalised inputs: centres

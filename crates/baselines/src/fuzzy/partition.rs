@@ -2,6 +2,7 @@
 
 use super::{COVERAGE_SAMPLES, COVERAGE_THRESHOLD, MAX_SETS, Shape, fuzzy_err, gaussian, triangle};
 use crate::BaselineError;
+use auvlab_simd::{Mask as _, Real};
 
 /// Conventional names of a partition of `n` sets (NB, NS, ZE, PS, PB for 5; NB … PB for 7;
 /// `A0`, `A1`, … otherwise).
@@ -229,23 +230,31 @@ impl Partition {
         self.names.iter().position(|n| n == name)
     }
 
-    /// Memberships μₖ(x) of every set (entries ≥ [`Partition::len`] are 0). `x` is clamped
-    /// to the declared range first.
-    #[inline]
-    pub fn memberships(&self, x: f64) -> [f64; MAX_SETS] {
+    /// Memberships μₖ(x) of every set (entries ≥ [`Partition::len`] are 0), lane by lane.
+    /// `x` is clamped to the declared range first.
+    #[inline(always)]
+    pub fn memberships<T: Real>(&self, x: T) -> [T; MAX_SETS] {
         let x = x.clamp(self.lo, self.hi);
-        let mut mu = [0.0; MAX_SETS];
+        let mut mu = [T::zero(); MAX_SETS];
         let last = self.n - 1;
         for (k, m) in mu.iter_mut().enumerate().take(self.n) {
             let (c, w) = (self.centres[k], self.widths[k]);
             *m = match self.shape {
                 Shape::Gaussian => gaussian(x, c, w),
                 Shape::Triangular => {
-                    if (k == 0 && x <= c) || (k == last && x >= c) {
-                        1.0
+                    // The shoulders: 1 left of the first centre and right of the last.
+                    let c = T::splat(c);
+                    let left = if k == 0 {
+                        x.le(c)
                     } else {
-                        triangle(x, c, w)
-                    }
+                        T::Mask::splat(false)
+                    };
+                    let right = if k == last {
+                        x.ge(c)
+                    } else {
+                        T::Mask::splat(false)
+                    };
+                    T::select(left | right, T::one(), triangle(x, self.centres[k], w))
                 }
             };
         }

@@ -6,6 +6,7 @@ use super::{
     fuzzy_err,
 };
 use crate::BaselineError;
+use auvlab_simd::Real;
 
 /// One rule as written by a user: the set of each input by name, and the singleton
 /// consequent. "IF x₁ is `sets[0]` AND x₂ is `sets[1]` THEN y = `consequent`".
@@ -17,30 +18,38 @@ pub struct Rule<'a, const D: usize> {
     pub consequent: f64,
 }
 
-/// Normalised firing strengths ξᵣ of one evaluation (entries ≥ `len` are 0), on the stack.
+/// Normalised firing strengths ξᵣ of one evaluation (entries ≥ `len` are 0), on the stack,
+/// one value per lane of `T` (`f64`: one evaluation).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Firing {
+pub struct Firing<T = f64> {
     /// ξᵣ = μᵣ/Σμ, summing to 1 over the rules.
-    pub xi: [f64; MAX_RULES],
+    pub xi: [T; MAX_RULES],
     /// Number of rules.
     pub len: usize,
 }
 
-impl Firing {
+impl<T: Real> Firing<T> {
     /// The rules' strengths as a slice.
-    pub fn as_slice(&self) -> &[f64] {
+    pub fn as_slice(&self) -> &[T] {
         &self.xi[..self.len]
     }
 
-    /// Centre-average defuzzification θᵀξ with consequents `theta` (the first `len` used).
-    #[inline]
-    pub fn weighted(&self, theta: &[f64; MAX_RULES]) -> f64 {
-        theta[..self.len]
-            .iter()
-            .zip(&self.xi[..self.len])
-            .map(|(t, x)| t * x)
-            .sum()
+    /// Centre-average defuzzification θᵀξ with consequents `theta` (the first `len` used),
+    /// summed in rule order from −0 (as `Iterator::sum` of `f64`).
+    #[inline(always)]
+    pub fn weighted(&self, theta: &[T; MAX_RULES]) -> T {
+        weighted(&theta[..self.len], &self.xi[..self.len])
     }
+}
+
+/// Centre-average defuzzification θᵀξ of the strengths `xi` with consequents `theta`,
+/// summed in rule order from −0 (as `Iterator::sum` of `f64`), lane by lane.
+#[inline(always)]
+pub(crate) fn weighted<T: Real>(theta: &[T], xi: &[T]) -> T {
+    theta
+        .iter()
+        .zip(xi)
+        .fold(T::splat(-0.0), |acc, (&t, &x)| acc + t * x)
 }
 
 /// A rule base over `D` ∈ {1, 2} inputs: product t-norm, singleton consequents,
@@ -173,44 +182,74 @@ impl<const D: usize> RuleBase<D> {
         &self.consequents
     }
 
-    /// Unnormalised firing μᵣ(x) = Πₐ μ_{d, set(r, d)}(x_d) (product t-norm) and its sum.
-    #[inline]
-    fn raw_firing(&self, x: [f64; D]) -> ([f64; MAX_RULES], f64) {
-        let mu: [[f64; MAX_SETS]; D] = std::array::from_fn(|d| self.inputs[d].memberships(x[d]));
-        let mut w = [0.0; MAX_RULES];
-        let mut total = 0.0;
-        for r in 0..self.n_rules {
-            let mut m = 1.0;
+    /// Unnormalised firing μᵣ(x) = Πₐ μ_{d, set(r, d)}(x_d) (product t-norm) of every rule
+    /// into `w[..len]`, lane by lane, and its sum.
+    #[inline(always)]
+    fn raw_firing_into<T: Real>(&self, x: [T; D], w: &mut [T]) -> T {
+        let mu: [[T; MAX_SETS]; D] = std::array::from_fn(|d| self.inputs[d].memberships(x[d]));
+        let mut total = T::zero();
+        for (r, w) in w.iter_mut().enumerate().take(self.n_rules) {
+            let mut m = T::one();
             for d in 0..D {
                 m *= mu[d][self.antecedents[r][d] as usize];
             }
-            w[r] = m;
+            *w = m;
             total += m;
         }
+        total
+    }
+
+    /// Unnormalised firing and its sum (the coverage check's).
+    fn raw_firing(&self, x: [f64; D]) -> ([f64; MAX_RULES], f64) {
+        let mut w = [0.0; MAX_RULES];
+        let total = self.raw_firing_into(x, &mut w);
         (w, total)
     }
 
-    /// Normalised firing strengths ξ(x) (centre-average defuzzification's weights).
-    /// Each input is clamped to its partition's range; a validated rule base then has
-    /// Σμ ≥ ε^D, so ξ is finite for every finite input. A non-finite input gives NaN
-    /// strengths (the controllers reject non-finite demands).
-    #[inline]
-    pub fn firing(&self, x: [f64; D]) -> Firing {
-        let (mut xi, total) = self.raw_firing(x);
-        let inv = 1.0 / total;
+    /// The normalised firing strengths ξ(x) of every rule into `xi[..len]` (`xi` holds at
+    /// least [`RuleBase::len`] values), lane by lane: [`RuleBase::firing`] without the
+    /// array it returns.
+    #[inline(always)]
+    pub fn firing_into<T: Real>(&self, x: [T; D], xi: &mut [T]) {
+        let total = self.raw_firing_into(x, xi);
+        let inv = T::one() / total;
         for v in xi.iter_mut().take(self.n_rules) {
             *v *= inv;
         }
+    }
+
+    /// Normalised firing strengths ξ(x) (centre-average defuzzification's weights), lane by
+    /// lane. Each input is clamped to its partition's range; a validated rule base then has
+    /// Σμ ≥ ε^D, so ξ is finite for every finite input. A non-finite input gives NaN
+    /// strengths (the controllers reject non-finite demands).
+    #[inline(always)]
+    pub fn firing<T: Real>(&self, x: [T; D]) -> Firing<T> {
+        let mut xi = [T::zero(); MAX_RULES];
+        self.firing_into(x, &mut xi);
         Firing {
             xi,
             len: self.n_rules,
         }
     }
 
-    /// The rule base's output with its own consequents: Σᵣ θᵣ ξᵣ(x).
-    #[inline]
-    pub fn output(&self, x: [f64; D]) -> f64 {
-        self.firing(x).weighted(&self.consequents)
+    /// The rule base's output with its own consequents: Σᵣ θᵣ ξᵣ(x), lane by lane (summed
+    /// in rule order from −0, as [`Firing::weighted`]).
+    #[inline(always)]
+    pub fn output<T: Real>(&self, x: [T; D]) -> T {
+        // One input has at most MAX_SETS rules (their antecedents differ).
+        let mut small = [T::zero(); MAX_SETS];
+        let mut large;
+        let xi: &mut [T] = if self.n_rules <= MAX_SETS {
+            &mut small
+        } else {
+            large = [T::zero(); MAX_RULES];
+            &mut large
+        };
+        self.firing_into(x, xi);
+        self.consequents[..self.n_rules]
+            .iter()
+            .zip(xi.iter())
+            .fold(T::splat(-0.0), |acc, (&t, &x)| acc + T::splat(t) * x)
     }
 
     /// Checks that the rules cover the input box: Σᵣ μᵣ ≥ ε^D on a grid over the ranges.
