@@ -47,10 +47,10 @@ pub const REJECTED_COST: f64 = 2.0 * FAIL_COST_SCALE;
 /// other, each stopping as soon as the mean's lower bound reaches the bound
 /// ([`CostBound`]), and the candidate then costs "at least" that lower bound.
 ///
-/// An ANS population is evaluated in lanes ([`Case::run_ans_lanes`]): four candidates' runs of
-/// one case at once, each lane bit for bit the candidate's own run, so every cost, every
-/// "at least" and every counter equal the one-run evaluation's ([`TuningProblem::with_lanes`]
-/// switches it off, for comparisons).
+/// An ANS or ANFSGA population is evaluated in lanes ([`Case::run_ans_lanes`],
+/// [`Case::run_anfsga_lanes`]): four candidates' runs of one case at once, each lane bit for
+/// bit the candidate's own run, so every cost, every "at least" and every counter equal the
+/// one-run evaluation's ([`TuningProblem::with_lanes`] switches it off, for comparisons).
 pub struct TuningProblem<'a> {
     cases: &'a [Case],
     space: TunableSpace,
@@ -101,8 +101,9 @@ impl<'a> TuningProblem<'a> {
         })
     }
 
-    /// The same problem with the lane-batched evaluation of ANS populations on (`true`, the
-    /// default) or off. The costs are the same either way (tested); only the time differs.
+    /// The same problem with the lane-batched evaluation of ANS and ANFSGA populations on
+    /// (`true`, the default) or off. The costs are the same either way (tested); only the time
+    /// differs.
     pub fn with_lanes(mut self, on: bool) -> Self {
         self.lanes = on;
         self
@@ -269,7 +270,8 @@ enum LaneTask {
 
 impl TuningProblem<'_> {
     /// The population `xs` (rows) evaluated in lanes with `bounds` (one per row; `None`:
-    /// exact), or `None` when the lanes do not apply (not ANS, or switched off).
+    /// exact), or `None` when the lanes do not apply (neither ANS nor ANFSGA, or switched
+    /// off).
     ///
     /// The same evaluation as [`Problem::cost_bounded`] row by row (and [`Problem::cost`]
     /// for an infinite bound), reorganised into rounds: every candidate's controllers are
