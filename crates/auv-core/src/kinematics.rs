@@ -232,20 +232,6 @@ pub struct Attitude<T: auvlab_simd::Real = f64> {
     cth: T,
 }
 
-/// `auvlab_fastmath::sin_cos` of φ, θ, ψ.
-///
-/// Not inlined on purpose: inlined into a large caller, LLVM hoists the kernel's rare
-/// `f64::sin_cos` fallback (|x| > 1e5 or NaN) above its guard, paying three libm calls on
-/// every step (`Attitude::new_fast_lanes`). The results are the same either way.
-#[inline(never)]
-fn sin_cos3(phi: f64, theta: f64, psi: f64) -> [(f64, f64); 3] {
-    [
-        auvlab_fastmath::sin_cos(phi),
-        auvlab_fastmath::sin_cos(theta),
-        auvlab_fastmath::sin_cos(psi),
-    ]
-}
-
 impl Attitude<f64> {
     /// R(Θ), T(Θ), T(Θ)⁻¹ (Fossen 2011, eqs. 2.18, 2.28–2.29).
     #[inline]
@@ -265,32 +251,14 @@ impl Attitude<f64> {
 }
 
 impl<T: auvlab_simd::Real> Attitude<T> {
-    /// [`Attitude::new_fast`] of every lane: `auvlab_fastmath::sin_cos` called lane by lane,
-    /// then [`Attitude::from_sin_cos`]; at `T = f64` it is `new_fast`.
+    /// [`Attitude::new_fast`] of every lane: `auvlab_fastmath::sin_cos_lanes` (each lane the
+    /// bits of `auvlab_fastmath::sin_cos`), then [`Attitude::from_sin_cos`]; at `T = f64` it is
+    /// `new_fast`.
     #[inline(always)]
     pub fn new_fast_lanes(phi: T, theta: T, psi: T) -> Self {
-        if T::LANES == 1 {
-            let (sphi, cphi) = auvlab_fastmath::sin_cos(phi.lane(0));
-            let (sth, cth) = auvlab_fastmath::sin_cos(theta.lane(0));
-            let (spsi, cpsi) = auvlab_fastmath::sin_cos(psi.lane(0));
-            return Self::from_sin_cos(
-                T::splat(sphi),
-                T::splat(cphi),
-                T::splat(sth),
-                T::splat(cth),
-                T::splat(spsi),
-                T::splat(cpsi),
-            );
-        }
-        let mut sc = [T::zero(); 6];
-        for i in 0..T::LANES {
-            let lane = sin_cos3(phi.lane(i), theta.lane(i), psi.lane(i));
-            for (k, (s, c)) in lane.into_iter().enumerate() {
-                sc[2 * k].set_lane(i, s);
-                sc[2 * k + 1].set_lane(i, c);
-            }
-        }
-        let [sphi, cphi, sth, cth, spsi, cpsi] = sc;
+        let (sphi, cphi) = auvlab_fastmath::sin_cos_lanes(phi);
+        let (sth, cth) = auvlab_fastmath::sin_cos_lanes(theta);
+        let (spsi, cpsi) = auvlab_fastmath::sin_cos_lanes(psi);
         Self::from_sin_cos(sphi, cphi, sth, cth, spsi, cpsi)
     }
 

@@ -6,7 +6,8 @@
 //! thread count or the lane of an array a value sits in. Each reduces its argument with the
 //! same 1.5·2⁵² rounding, written once in this crate.
 //!
-//! * [`sin_cos`]: scalar (sin x, cos x), fdlibm's kernels, for attitude trigonometry;
+//! * [`sin_cos`]: scalar (sin x, cos x), fdlibm's kernels, for attitude trigonometry, and
+//!   [`sin_cos_lanes`], the same kernel over any lane type;
 //! * [`sin_lanes`] (with [`sin_std_lanes`] beyond its range): sin of a fixed-size array,
 //!   for the per-component wave and uncertainty sums;
 //! * [`exp2_neg_lanes`]: 2^u, u ≤ 0, of a fixed-size array, for depth attenuation;
@@ -63,7 +64,7 @@ mod sin_cos;
 pub use exp::{EXP_ARG_MIN, exp_nonpositive};
 pub use lanes::{EXP2_ARG_MIN, SIN_LANES_ARG_MAX, exp2_neg_lanes, sin_lanes, sin_std_lanes};
 pub use real::{F64x4, Mask, Mask4, Real};
-pub use sin_cos::{SIN_COS_ARG_MAX, sin_cos};
+pub use sin_cos::{SIN_COS_ARG_MAX, sin_cos, sin_cos_lanes};
 
 /// 1.5·2⁵²: for |y| < 2⁵¹, y + 1.5·2⁵² is rounded (to nearest, ties to even) to an integer n,
 /// held in two's complement in the low mantissa bits of the sum, and (y + 1.5·2⁵²) − 1.5·2⁵²

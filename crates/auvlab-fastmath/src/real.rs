@@ -105,6 +105,9 @@ pub trait Real:
     /// hold n): `f64::from_bits((t.to_bits() << 52) + 0x3ff0_0000_0000_0000)` lane by lane,
     /// the scaling step of the exponentials.
     fn pow2_of_rounding_sum(t: Self) -> Self;
+    /// Whether bit `bit` (0 = least significant) of each lane's IEEE representation is set:
+    /// the quadrant bits of a rounding sum, for the sine and cosine.
+    fn bit_set(self, bit: u32) -> Self::Mask;
 }
 
 /// One `bool` per lane of a [`Real`].
@@ -234,6 +237,10 @@ impl Real for f64 {
     #[inline(always)]
     fn pow2_of_rounding_sum(t: Self) -> Self {
         f64::from_bits((t.to_bits() << 52).wrapping_add(EXPONENT_BIAS))
+    }
+    #[inline(always)]
+    fn bit_set(self, bit: u32) -> bool {
+        (self.to_bits() >> bit) & 1 != 0
     }
 }
 
@@ -504,6 +511,12 @@ impl Real for F64x4 {
             f64::from_bits(b[2]),
             f64::from_bits(b[3]),
         ])
+    }
+    #[inline(always)]
+    fn bit_set(self, bit: u32) -> Mask4 {
+        Mask4(four!(
+            |i| 0u64.wrapping_sub((self.0[i].to_bits() >> bit) & 1)
+        ))
     }
 }
 
