@@ -191,19 +191,7 @@ mod tests {
     use auv_dynamics::earth::lumped_g;
     use auv_dynamics::kinematics::{j_inverse, j_matrix};
 
-    /// A constant reference point.
-    struct Fixed(ReferencePoint);
-    impl Reference for Fixed {
-        fn at(&self, _t: f64) -> ReferencePoint {
-            self.0
-        }
-        fn duration(&self) -> f64 {
-            1.0
-        }
-        fn name(&self) -> &str {
-            "fixed"
-        }
-    }
+    use auv_sim::testing::At as Fixed;
 
     #[test]
     fn matches_the_textbook_formula() {

@@ -8,6 +8,7 @@
 use auv_core::Vec6Of;
 use auv_core::{ControlInput, Controller, Eta, Measurement, Nu, Reference, ReferencePoint, Tau};
 use auv_dynamics::Remus;
+use auv_sim::testing::{At, TestRng};
 use auvlab_simd::{F64x4, Real};
 use smc_controller::{AnsController, AnsLanes, AnsParams, AnsSettings, RbfInputs, RobustTerm};
 use std::hint::black_box;
@@ -32,40 +33,18 @@ impl Reference for Moving {
     }
 }
 
-/// A constant reference point (timing: no trigonometry in the reference).
-struct Const(ReferencePoint);
-impl Reference for Const {
-    fn at(&self, _t: f64) -> ReferencePoint {
-        self.0
-    }
-    fn duration(&self) -> f64 {
-        100.0
-    }
-    fn name(&self) -> &str {
-        "const"
-    }
-}
-
-/// xorshift64 in [-1, 1).
-fn uni(state: &mut u64) -> f64 {
-    *state ^= *state << 13;
-    *state ^= *state >> 7;
-    *state ^= *state << 17;
-    (*state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-}
-
 fn measurements(n: usize, seed: u64, wild: bool) -> Vec<Measurement> {
-    let mut st = seed;
+    let mut st = TestRng(seed);
     (0..n)
         .map(|k| {
             let t = 0.01 * k as f64;
             let rp = Moving.at(t);
             let amp = if wild { 0.3 } else { 0.02 };
-            let mut eta = rp.eta + Eta::from_fn(|_, _| amp * uni(&mut st));
+            let mut eta = rp.eta + Eta::from_fn(|_, _| amp * st.sym());
             if wild {
-                eta[5] += 3.0 * uni(&mut st);
+                eta[5] += 3.0 * st.sym();
             }
-            let mut nu = Nu::from_fn(|i, _| if i < 3 { 1.5 } else { 0.5 } * amp * uni(&mut st));
+            let mut nu = Nu::from_fn(|i, _| if i < 3 { 1.5 } else { 0.5 } * amp * st.sym());
             nu[0] += 1.0;
             if wild && k % 97 == 13 {
                 eta[4] = f64::NAN;
@@ -156,7 +135,8 @@ fn main() {
     let remus = Remus::prestero();
     let mut c = AnsController::new(AnsParams::default(), base, &remus).unwrap();
     let ms = measurements(4096, 42, false);
-    let fixed = Const(Moving.at(1.0));
+    // A constant reference point (timing: no trigonometry in the reference).
+    let fixed = At(Moving.at(1.0));
     let mut best = f64::INFINITY;
     for _ in 0..15 {
         c.reset();
