@@ -180,18 +180,52 @@ impl<const N: usize, T: Real> Grid2Network<N, T> {
             return T::zero();
         }
         // The 2N arguments −(x_d − c_{d,k})²/(2b_d²) in one array, then 2N exponentials.
-        let mut g = [[T::zero(); N]; 2];
-        for (d, x) in [x0, x1].into_iter().enumerate() {
-            let a = self.inv_two_b2[d];
-            for (gk, &c) in g[d].iter_mut().zip(&self.centres[d]) {
-                let dx = x - T::splat(c);
-                *gk = -(dx * dx) * a;
-            }
+        let mut g = [self.factor_arguments(0, x0), self.factor_arguments(1, x1)];
+        factors_from_arguments(g.as_flattened_mut());
+        self.evaluate_factors(g, finite)
+    }
+
+    /// The N arguments −(x − c_{d,k})²/(2b_d²) of input `d`'s factors at `x` (every lane;
+    /// a non-finite `x` gives non-finite arguments, which the caller masks).
+    /// [`factors_from_arguments`] turns them into the factors g_{d,k} that
+    /// [`evaluate_factors`](Self::evaluate_factors) takes.
+    ///
+    /// # Panics
+    /// When `d > 1`.
+    #[inline(always)]
+    pub fn factor_arguments(&self, d: usize, x: T) -> [T; N] {
+        let a = self.inv_two_b2[d];
+        let mut args = [T::zero(); N];
+        for (arg, &c) in args.iter_mut().zip(&self.centres[d]) {
+            let dx = x - T::splat(c);
+            *arg = -(dx * dx) * a;
         }
-        for gk in g.as_flattened_mut() {
-            // Lanes with a non-finite input get h = 0 (exactly the one-lane early return).
-            *gk = T::select(finite, exp_nonpositive(*gk), T::zero());
+        args
+    }
+
+    /// Whether input `d` of this network and input `e` of `other` have the same factors
+    /// at the same input, bit for bit (the same centres and widths): then one set of
+    /// [`factor_arguments`](Self::factor_arguments) serves both.
+    pub fn same_factors<U: Real>(&self, d: usize, other: &Grid2Network<N, U>, e: usize) -> bool {
+        let bits = |c: &[f64; N]| c.map(f64::to_bits);
+        bits(&self.centres[d]) == bits(&other.centres[e])
+            && self.inv_two_b2[d].to_bits() == other.inv_two_b2[e].to_bits()
+    }
+
+    /// ŷ from the factors `g` of both inputs, which
+    /// [`factor_arguments`](Self::factor_arguments) and [`factors_from_arguments`] computed
+    /// (possibly shared with other networks, see [`same_factors`](Self::same_factors)), in
+    /// the lanes `finite` (where both inputs are finite); the other lanes get ŷ = 0 and
+    /// h = 0. Stores the factors for the next adaptation. `evaluate(x0, x1)` is this with
+    /// the factors of `x0` and `x1`: same results, bit for bit.
+    #[inline(always)]
+    pub fn evaluate_factors(&mut self, g: [[T; N]; 2], finite: T::Mask) -> T {
+        if !finite.any() {
+            self.g = [[T::zero(); N]; 2];
+            return T::zero();
         }
+        // Lanes with a non-finite input get h = 0 (exactly the one-lane early return).
+        let g = g.map(|row| row.map(|gk| T::select(finite, gk, T::zero())));
         self.g = g;
         let mut col = [T::zero(); N];
         for (w_row, &ga) in self.weights.iter().zip(&g[0]) {
@@ -217,16 +251,30 @@ impl<const N: usize, T: Real> Grid2Network<N, T> {
         if !(dt.is_finite() && live.any()) {
             return;
         }
-        let old = self.weights;
+        // Lanes whose s is not finite keep their weights (and never project: `project`
+        // below is masked by `live`).
+        let all = live.all();
         let keep = T::one() - T::splat(dt) * gamma * sigma;
         let push = T::splat(dt) * gamma * s;
         // ‖Ŵ‖² in N partial sums (one per column), so the loop runs in SSE2 pairs.
         let mut norm2 = [T::zero(); N];
-        for (w_row, &ga) in self.weights.iter_mut().zip(&self.g[0]) {
-            let pa = push * ga;
-            for ((w, &gb), n2) in w_row.iter_mut().zip(&self.g[1]).zip(norm2.iter_mut()) {
-                *w = *w * keep - pa * gb;
-                *n2 += *w * *w;
+        // (Two copies of the loop, so that the common one has no select in it and
+        // vectorises over the lanes.)
+        if all {
+            for (w_row, &ga) in self.weights.iter_mut().zip(&self.g[0]) {
+                let pa = push * ga;
+                for ((w, &gb), n2) in w_row.iter_mut().zip(&self.g[1]).zip(norm2.iter_mut()) {
+                    *w = *w * keep - pa * gb;
+                    *n2 += *w * *w;
+                }
+            }
+        } else {
+            for (w_row, &ga) in self.weights.iter_mut().zip(&self.g[0]) {
+                let pa = push * ga;
+                for ((w, &gb), n2) in w_row.iter_mut().zip(&self.g[1]).zip(norm2.iter_mut()) {
+                    *w = T::select(live, *w * keep - pa * gb, *w);
+                    *n2 += *w * *w;
+                }
             }
         }
         // The column sums in order from 0 (as `Iterator::sum`; the partial sums are ≥ +0).
@@ -240,13 +288,6 @@ impl<const N: usize, T: Real> Grid2Network<N, T> {
             for row in &mut self.weights {
                 for w in row {
                     *w = T::select(project, *w * scale, *w);
-                }
-            }
-        }
-        if !live.all() {
-            for (row, old_row) in self.weights.iter_mut().zip(&old) {
-                for (w, &o) in row.iter_mut().zip(old_row) {
-                    *w = T::select(live, *w, o);
                 }
             }
         }
@@ -271,6 +312,17 @@ impl<const N: usize, T: Real> Grid2Network<N, T> {
     pub fn reset(&mut self) {
         self.weights = [[T::zero(); N]; N];
         self.g = [[T::zero(); N]; 2];
+    }
+}
+
+/// The factors g = exp(a) of the arguments `a` that
+/// [`Grid2Network::factor_arguments`] computed, in place: one branch-free
+/// `auvlab_fastmath::exp_nonpositive` per entry, in one loop (so a caller that gathers the
+/// arguments of several inputs gives the loop independent work to overlap).
+#[inline(always)]
+pub fn factors_from_arguments<T: Real>(args: &mut [T]) {
+    for a in args {
+        *a = exp_nonpositive(*a);
     }
 }
 
@@ -404,5 +456,49 @@ mod tests {
             )
             .is_err()
         );
+    }
+
+    /// Factors computed once and handed to several networks give what each network's own
+    /// `evaluate` gives, bit for bit (a non-finite lane included); `same_factors` tells
+    /// which inputs may share them.
+    #[test]
+    fn shared_factors_are_the_networks_own() {
+        use auvlab_simd::{F64x4, Mask as _};
+        let a = Grid2Network::<5>::uniform(-1.0, 1.0, 0.5).unwrap();
+        let wide = Grid2Network::<5>::uniform(-1.0, 1.0, 0.6).unwrap();
+        let mixed = Grid2Network::<5>::new(
+            GridAxis::new(-1.0, 1.0, 5, 0.5).unwrap(),
+            GridAxis::new(-2.0, 1.0, 5, 0.5).unwrap(),
+        )
+        .unwrap();
+        assert!(a.same_factors(0, &a, 1) && a.same_factors(1, &mixed, 0));
+        assert!(!a.same_factors(0, &wide, 0) && !a.same_factors(0, &mixed, 1));
+        let mut nets: Vec<Grid2Network<5, F64x4>> = (0..3)
+            .map(|k| {
+                let mut n = a.clone();
+                n.weights = std::array::from_fn(|i| {
+                    std::array::from_fn(|j| (i * 5 + j + k) as f64 * 0.01 - 0.1)
+                });
+                Grid2Network::from_lanes(&[&n, &n, &n, &n]).unwrap()
+            })
+            .collect();
+        let mut own = nets.clone();
+        let x0 = F64x4::from_fn(|i| [0.3, -1.7, f64::NAN, 0.0][i]);
+        let x1 = F64x4::from_fn(|i| [-0.2, 0.9, 0.4, 1e300][i]);
+        let finite = x0.is_finite() & x1.is_finite();
+        let mut g = [
+            nets[0].factor_arguments(0, x0),
+            nets[0].factor_arguments(1, x1),
+        ];
+        factors_from_arguments(g.as_flattened_mut());
+        for (n, o) in nets.iter_mut().zip(own.iter_mut()) {
+            let (y, want) = (n.evaluate_factors(g, finite), o.evaluate(x0, x1));
+            for i in 0..4 {
+                assert_eq!(y.lane(i).to_bits(), want.lane(i).to_bits(), "lane {i}");
+            }
+            assert_eq!(n.lane(2).last_factors(), &[[0.0; 5]; 2]);
+            assert_eq!(n, o);
+        }
+        assert!(!finite.all() && finite.any());
     }
 }

@@ -39,6 +39,6 @@ mod network;
 
 pub use basis::{Basis, ScatteredGaussians};
 pub use error::{Error, RbfError, Result};
-pub use fixed::Grid2Network;
+pub use fixed::{Grid2Network, factors_from_arguments};
 pub use grid::{GaussianGrid, GridAxis, MAX_GRID_NODES};
 pub use network::{AdaptationLaw, RbfNetwork};

@@ -17,7 +17,7 @@ use auv_core::{
     Reference, ReferencePoint, SlidingFrame, Tau, Vec6Of, body_state_inputs_lanes, saturate_demand,
 };
 use auvlab_simd::{Mask as _, Real};
-use rbf_network::{AdaptationLaw, Grid2Network};
+use rbf_network::{AdaptationLaw, Grid2Network, factors_from_arguments};
 use std::sync::Arc;
 
 /// Gaussian nodes per network input: each network is a `RBF_NODES` × `RBF_NODES` grid.
@@ -217,8 +217,8 @@ pub struct AnsController {
     settings: AnsSettings,
     gains: [StGains; 6],
     nominal: Arc<dyn NominalModel>,
-    /// 1 / `settings.input_scale` (a product per input instead of a division).
-    inv_scale: [[f64; 2]; 6],
+    /// What the networks see: the input scales, and which inputs share their factors.
+    inputs: NetInputs,
     /// Parameters, M₀, β and the networks: the one-lane state of the law.
     law: LawState<f64>,
     last: AnsDiagnostics,
@@ -243,6 +243,63 @@ struct LawState<T: Real> {
     beta: [T; 6],
     /// The RBF networks (paper eqs. (11)–(12)).
     nets: [Grid2Network<RBF_NODES, T>; 6],
+}
+
+/// How the step feeds its six networks.
+#[derive(Debug, Clone, PartialEq)]
+struct NetInputs {
+    /// 1 / `settings.input_scale` (a product per input instead of a division).
+    inv_scale: [[f64; 2]; 6],
+    /// Per network input (j, d): the index of its factor set among the distinct ones.
+    set: [[usize; 2]; 6],
+    /// The network input (j, d) each distinct factor set is computed from, in order.
+    owners: [(usize, usize); 12],
+    /// How many distinct factor sets there are (≤ 12).
+    distinct: usize,
+}
+
+impl NetInputs {
+    /// The scales of `settings`, and the sharing: with body-state inputs, two network
+    /// inputs that see the same body state (u feeds three networks, v and w two each) at
+    /// the same scale on the same grid axis have the same factors g_{d,k}, bit for bit, so
+    /// the step computes them once. Which inputs see the same state is read off
+    /// [`body_state_inputs_lanes`] itself, with a probe whose twelve states all differ.
+    fn new(settings: &AnsSettings, net: &Grid2Network<RBF_NODES>) -> Self {
+        let inv_scale = settings.input_scale.map(|sc| sc.map(|v| 1.0 / v));
+        let state = if settings.rbf_inputs == RbfInputs::BodyState {
+            let probe = |k: usize| Vec6Of::<f64>::from_fn(|i, _| (k + i + 1) as f64);
+            body_state_inputs_lanes(&probe(0), &probe(6)).map(|x| x.map(f64::to_bits))
+        } else {
+            // Sliding variables, rates and errors of different DOFs: nothing is shared.
+            std::array::from_fn(|j| [2 * j as u64, 2 * j as u64 + 1])
+        };
+        let mut set = [[0; 2]; 6];
+        let mut owners = [(0, 0); 12];
+        let mut distinct = 0;
+        for j in 0..6 {
+            for d in 0..2 {
+                let same = |&(i, e): &(usize, usize)| {
+                    state[i][e] == state[j][d]
+                        && inv_scale[i][e].to_bits() == inv_scale[j][d].to_bits()
+                        && net.same_factors(e, net, d)
+                };
+                set[j][d] = match owners[..distinct].iter().position(same) {
+                    Some(k) => k,
+                    None => {
+                        owners[distinct] = (j, d);
+                        distinct += 1;
+                        distinct - 1
+                    }
+                };
+            }
+        }
+        Self {
+            inv_scale,
+            set,
+            owners,
+            distinct,
+        }
+    }
 }
 
 /// One step's results per lane.
@@ -284,7 +341,7 @@ impl<T: Real> LawState<T> {
     fn step(
         &mut self,
         st: &AnsSettings,
-        inv_scale: &[[f64; 2]; 6],
+        inputs: &NetInputs,
         nominals: &[Arc<dyn NominalModel>],
         eta: &Vec6Of<T>,
         nu: &Vec6Of<T>,
@@ -301,11 +358,22 @@ impl<T: Real> LawState<T> {
         if st.rbf {
             match st.rbf_inputs {
                 RbfInputs::BodyState => {
-                    let inputs = body_state_inputs_lanes(eta, nu);
+                    let raw = body_state_inputs_lanes(eta, nu);
+                    let x: [[T; 2]; 6] = std::array::from_fn(|j| {
+                        let sc = inputs.inv_scale[j];
+                        [raw[j][0] * sc[0], raw[j][1] * sc[1]]
+                    });
+                    // The factors of each distinct input once, all in one loop.
+                    let mut g = [[T::zero(); RBF_NODES]; 12];
+                    let owners = &inputs.owners[..inputs.distinct];
+                    for (gk, &(j, d)) in g.iter_mut().zip(owners) {
+                        *gk = self.nets[j].factor_arguments(d, x[j][d]);
+                    }
+                    factors_from_arguments(g[..inputs.distinct].as_flattened_mut());
                     for j in 0..6 {
-                        let sc = inv_scale[j];
-                        let x = [inputs[j][0] * sc[0], inputs[j][1] * sc[1]];
-                        body_acc[j] = self.nets[j].evaluate(x[0], x[1]);
+                        let finite = x[j][0].is_finite() & x[j][1].is_finite();
+                        let gj = inputs.set[j].map(|k| g[k]);
+                        body_acc[j] = self.nets[j].evaluate_factors(gj, finite);
                     }
                     // Ĝ = J̇ν + J â (kinematics only; â from the networks).
                     f_hat = frame.lumped_estimate(&body_acc);
@@ -313,7 +381,7 @@ impl<T: Real> LawState<T> {
                 RbfInputs::SlidingRate | RbfInputs::Errors => {
                     let (e, e_dot, eta_dot) = (frame.e(), frame.e_dot(), &frame.rates().eta_dot);
                     for j in 0..6 {
-                        let sc = inv_scale[j];
+                        let sc = inputs.inv_scale[j];
                         let raw = if st.rbf_inputs == RbfInputs::SlidingRate {
                             [s[j], eta_dot[j]]
                         } else {
@@ -423,7 +491,7 @@ impl AnsController {
             params,
             gains,
             nominal: Arc::new(nominal.clone()),
-            inv_scale: settings.input_scale.map(|sc| sc.map(|v| 1.0 / v)),
+            inputs: NetInputs::new(&settings, &net),
             law,
             last: AnsDiagnostics::default(),
             settings,
@@ -484,7 +552,7 @@ impl AnsController {
 #[derive(Debug, Clone)]
 pub struct AnsLanes<T: Real> {
     settings: AnsSettings,
-    inv_scale: [[f64; 2]; 6],
+    inputs: NetInputs,
     /// Lane i's nominal model (G₀ of the feedforward).
     nominals: Vec<Arc<dyn NominalModel>>,
     law: LawState<T>,
@@ -538,7 +606,7 @@ impl<T: Real> AnsLanes<T> {
         };
         Ok(Self {
             settings: first.settings.clone(),
-            inv_scale: first.inv_scale,
+            inputs: first.inputs.clone(),
             nominals: controllers.iter().map(|c| Arc::clone(&c.nominal)).collect(),
             law,
         })
@@ -561,7 +629,7 @@ impl<T: Real> AnsLanes<T> {
         let _ = t;
         let out = self.law.step(
             &self.settings,
-            &self.inv_scale,
+            &self.inputs,
             &self.nominals,
             eta,
             nu,
@@ -686,7 +754,7 @@ impl Controller for AnsController {
     fn control(&mut self, t: f64, m: &Measurement, reference: &dyn Reference) -> ControlOutput {
         let out = self.law.step(
             &self.settings,
-            &self.inv_scale,
+            &self.inputs,
             std::slice::from_ref(&self.nominal),
             &m.eta,
             &m.nu,
@@ -702,5 +770,91 @@ impl Controller for AnsController {
             input: ControlInput::Generalized(out.tau),
             saturated: out.saturated,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use auv_core::Tau;
+    use auv_sim::testing::{At, TestRng, lane_measurement, moving_reference_point};
+
+    fn unshared(inv_scale: [[f64; 2]; 6]) -> NetInputs {
+        NetInputs {
+            inv_scale,
+            set: std::array::from_fn(|j| [2 * j, 2 * j + 1]),
+            owners: std::array::from_fn(|k| (k / 2, k % 2)),
+            distinct: 12,
+        }
+    }
+
+    /// u feeds three networks, v and w two each: 8 distinct factor sets of 12 inputs with
+    /// the default scales; a scale of its own, or inputs that are not body states, share
+    /// nothing more.
+    #[test]
+    fn body_state_inputs_share_their_factors() {
+        let net = Grid2Network::<RBF_NODES>::uniform(-1.0, 1.0, 0.3).unwrap();
+        let mut settings = AnsSettings::new(0.01, Tau::repeat(1e5));
+        let i = NetInputs::new(&settings, &net);
+        assert_eq!(i.distinct, 8);
+        let s = i.set;
+        assert!(s[0][0] == s[1][1] && s[1][1] == s[2][1], "u: {s:?}");
+        assert_eq!(s[0][1], s[2][0], "w: {s:?}");
+        assert_eq!(s[1][0], s[5][1], "v: {s:?}");
+        settings.input_scale[2][1] = 2.6;
+        let i = NetInputs::new(&settings, &net);
+        assert_eq!(i.distinct, 9);
+        assert_ne!(i.set[2][1], i.set[0][0]);
+        let i = NetInputs::new(
+            &settings.clone().with_rbf_inputs(RbfInputs::SlidingRate),
+            &net,
+        );
+        assert_eq!(i.distinct, 12);
+        assert_eq!(i, unshared(i.inv_scale));
+    }
+
+    /// The step with shared factors is, bit for bit, the step with every input's factors
+    /// computed on its own: τ, the saturation flag and every weight, over random
+    /// measurements that saturate now and then and are sometimes NaN or huge.
+    #[test]
+    fn shared_factors_change_no_bit() {
+        let remus = auv_dynamics::Remus::prestero();
+        let mut rng = TestRng(17);
+        let settings = AnsSettings::new(0.01, Tau::repeat(1000.0));
+        let mut shared = AnsController::new(AnsParams::default(), settings, &remus).unwrap();
+        assert_eq!(shared.inputs.distinct, 8);
+        let mut own = shared.clone();
+        own.inputs = unshared(own.inputs.inv_scale);
+        let mut saturated = 0;
+        for k in 0..2000 {
+            let t = k as f64 * 0.01;
+            let rp = moving_reference_point(t);
+            let mut m = lane_measurement(&mut rng, &rp, [0.02, 0.3, 0.05, 0.02], k % 4, k);
+            if k % 97 == 0 {
+                m.nu[k % 6] = f64::NAN;
+            }
+            let (a, b) = (shared.control(t, &m, &At(rp)), own.control(t, &m, &At(rp)));
+            assert_eq!(a.saturated, b.saturated, "step {k}");
+            saturated += a.saturated as usize;
+            let bits = |o: &ControlOutput| match o.input {
+                ControlInput::Generalized(t) => t.map(f64::to_bits),
+                ControlInput::Actuators(_) => unreachable!(),
+            };
+            assert_eq!(bits(&a), bits(&b), "step {k}");
+            for j in 0..6 {
+                let w = |c: &AnsController| {
+                    c.network(j)
+                        .weights()
+                        .iter()
+                        .map(|w| w.to_bits())
+                        .collect::<Vec<_>>()
+                };
+                assert_eq!(w(&shared), w(&own), "step {k} network {j}");
+            }
+        }
+        assert!(
+            saturated > 20 && saturated < 1900,
+            "{saturated} saturated steps"
+        );
     }
 }
