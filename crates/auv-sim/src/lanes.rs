@@ -10,9 +10,11 @@
 //! * the controller's step and the RK4 step of the plant are one call over the lanes (the
 //!   model, the integrator and the controller are written once over the lane type; at
 //!   `T = f64` that code is the one-run path);
-//! * measuring (Euler angles from the quaternion, unwrapped), the tracking error, the
-//!   metrics, the envelope and the cost bound are per lane, with the one-run functions
-//!   (they call `atan2` and `asin`, and each lane stops on its own);
+//! * the metrics and the cost bound accumulate in the lanes ([`MetricsAccumulator`] over the
+//!   lane type: the one-run accumulator is the same code at `T = f64`);
+//! * measuring (Euler angles from the quaternion, unwrapped), the tracking error and the
+//!   envelope are per lane, with the one-run functions (they call `atan2` and `asin`, and
+//!   each lane stops on its own);
 //! * the disturbance held per step is one call over the lanes
 //!   ([`Disturbance::environment_lanes`]: each lane's environment at its own state); sampled
 //!   per RK4 stage, the plant step is the one-run step lane by lane.
@@ -64,13 +66,11 @@ struct LaneState {
     /// The lane's integrator state after the last step (read out of the lanes once, for the
     /// envelope checks and the next measurement).
     x: Vec13,
-    acc: MetricsAccumulator,
     /// `None` while the lane runs.
     end: Option<BoundedRun>,
     stop: Option<(f64, String)>,
     steps: usize,
     tau: Tau,
-    saturated: bool,
 }
 
 /// Runs `T::LANES` closed loops of one case at once (module docs): lane `i` runs the lane
@@ -127,14 +127,16 @@ where
         .map(|_| LaneState {
             state: settings.initial,
             x: x0,
-            acc: acc0.clone(),
             end: None,
             stop: None,
             steps: 0,
             tau: Tau::zeros(),
-            saturated: false,
         })
         .collect();
+    // Every lane's metrics, accumulated in the lanes (a lane that ended pushes zeros that
+    // nothing reads: its result was taken when it ended).
+    let mut acc = MetricsAccumulator::<T>::splat(&acc0);
+    let any_bound = bounds.iter().any(Option::is_some);
     let mut held_tau = SVector::<T, 6>::zeros();
     let mut held_sat = T::Mask::splat(false);
     for k in 0..=n {
@@ -144,6 +146,7 @@ where
         // not inlined into the AVX2 build.)
         let mut eta = SVector::<T, 6>::from([T::zero(); 6]);
         let mut nu = SVector::<T, 6>::from([T::zero(); 6]);
+        let mut err = SVector::<T, 6>::from([T::zero(); 6]);
         for (i, l) in lanes.iter_mut().enumerate() {
             if l.end.is_some() {
                 continue;
@@ -158,13 +161,24 @@ where
                     t,
                     format!("position error {pos_err:.3} m exceeds {FAIL_POSITION_ERROR} m"),
                 ));
-                l.end = Some(finish(l, settings, n, h));
+                l.end = Some(finish(l, &acc.lane(i), settings, n, h));
                 continue;
             }
-            l.acc.push_sample(&e, &l.state.eta);
-            if let Some(b) = &bounds[i]
-                && k % CostBound::CHECK_EVERY == 0
-                && let Some(lower_bound) = b.reached(l.acc.cost_lower_bound())
+            for j in 0..6 {
+                err[j].set_lane(i, e[j]);
+                eta[j].set_lane(i, l.state.eta[j]);
+                nu[j].set_lane(i, l.state.nu[j]);
+            }
+        }
+        acc.push_sample_lanes(&err, &eta);
+        let lower_bounds =
+            (any_bound && k % CostBound::CHECK_EVERY == 0).then(|| acc.cost_lower_bound_lanes());
+        for (i, l) in lanes.iter_mut().enumerate() {
+            if l.end.is_some() {
+                continue;
+            }
+            if let (Some(b), Some(lb)) = (&bounds[i], lower_bounds)
+                && let Some(lower_bound) = b.reached(lb.lane(i))
             {
                 l.end = Some(BoundedRun::Stopped {
                     lower_bound,
@@ -174,12 +188,7 @@ where
                 continue;
             }
             if k == n {
-                l.end = Some(finish(l, settings, n, h));
-                continue;
-            }
-            for j in 0..6 {
-                eta[j].set_lane(i, l.state.eta[j]);
-                nu[j].set_lane(i, l.state.nu[j]);
+                l.end = Some(finish(l, &acc.lane(i), settings, n, h));
             }
         }
         if lanes.iter().all(|l| l.end.is_some()) {
@@ -200,13 +209,12 @@ where
             let tau = lane_of(&applied, i);
             if !tau.iter().all(|v| v.is_finite()) {
                 l.stop = Some((t, "the controller returned a non-finite input".into()));
-                l.end = Some(finish(l, settings, n, h));
+                l.end = Some(finish(l, &acc.lane(i), settings, n, h));
                 continue;
             }
             l.tau = tau;
-            l.saturated = held_sat.lane(i);
-            l.acc.push_control(&tau, l.saturated);
         }
+        acc.push_control_lanes(&applied, held_sat);
         let running: [bool; MAX_LANES] =
             std::array::from_fn(|i| i < T::LANES && lanes[i].end.is_none());
         x = match settings.sampling {
@@ -256,7 +264,7 @@ where
             };
             if let Some(why) = stop {
                 l.stop = Some((t_next, why));
-                l.end = Some(finish(l, settings, n, h));
+                l.end = Some(finish(l, &acc.lane(i), settings, n, h));
             }
         }
         // A stopped lane restarts from the initial state: its arithmetic stays finite and
@@ -335,8 +343,14 @@ fn lane_of<T: Real, const R: usize>(v: &SVector<T, R>, i: usize) -> SVector<f64,
 
 /// The result of a lane that ended (completed, or left the envelope), as the one-run loop
 /// builds it.
-fn finish(l: &LaneState, settings: &ClosedLoopSettings, n: usize, h: f64) -> BoundedRun {
-    let mut metrics = l.acc.finish();
+fn finish(
+    l: &LaneState,
+    acc: &MetricsAccumulator,
+    settings: &ClosedLoopSettings,
+    n: usize,
+    h: f64,
+) -> BoundedRun {
+    let mut metrics = acc.finish();
     let tracking_cost = metrics.cost;
     let (diverged, reason, t_end) = match &l.stop {
         None => (false, None, n as f64 * h),

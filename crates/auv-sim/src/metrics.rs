@@ -28,7 +28,8 @@
 //! peak_j = max over t_k ≥ t_s of |e_j,k|.
 
 use crate::SimError;
-use auv_core::{Eta, Tau, wrap_angle};
+use auv_core::{Eta, Tau, Vec6Of, wrap_angle};
+use auvlab_simd::{Mask as _, Real};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -161,41 +162,53 @@ pub struct Metrics {
 /// Online accumulator of [`Metrics`]: push each sample with [`push_sample`] (error and
 /// measured η) or [`push_error`] (error only) and each applied input with [`push_control`].
 ///
+/// Generic over the lane type `T` (`f64` by default): `MetricsAccumulator<F64x4>` holds the
+/// accumulators of four runs that push their samples together (the lane-batched closed loop,
+/// [`crate::lanes`]). The accumulation is written once ([`push_sample_lanes`],
+/// [`push_control_lanes`], [`cost_lower_bound_lanes`]), and the one-run methods are it at
+/// `T = f64`; [`lane`] gives lane i's accumulator, bit for bit the one that run's samples
+/// would have built alone.
+///
 /// [`push_sample`]: MetricsAccumulator::push_sample
 /// [`push_error`]: MetricsAccumulator::push_error
 /// [`push_control`]: MetricsAccumulator::push_control
+/// [`push_sample_lanes`]: MetricsAccumulator::push_sample_lanes
+/// [`push_control_lanes`]: MetricsAccumulator::push_control_lanes
+/// [`cost_lower_bound_lanes`]: MetricsAccumulator::cost_lower_bound_lanes
+/// [`lane`]: MetricsAccumulator::lane
 #[derive(Debug, Clone, PartialEq)]
-pub struct MetricsAccumulator {
+pub struct MetricsAccumulator<T: Real = f64> {
     step: f64,
     settle_time: f64,
     samples: usize,
-    e0: Eta,
-    prev: Eta,
-    ise: Eta,
-    iae: Eta,
+    e0: Vec6Of<T>,
+    prev: Vec6Of<T>,
+    ise: Vec6Of<T>,
+    iae: Vec6Of<T>,
     /// ISE_j + IAE_j of the intervals that start before the settling time / from it on.
-    track_transient: Eta,
-    track_steady: Eta,
+    track_transient: Vec6Of<T>,
+    track_steady: Vec6Of<T>,
     /// Whether the previous sample was in the settled window.
     prev_settled: bool,
     /// max_k(−sgn(e_j,0) e_j,k).
-    crossing: Eta,
+    crossing: Vec6Of<T>,
     mp_mode: MpMode,
     /// Final values of the reference's steps (0: no step), for the textbook Mp.
     step_targets: [f64; 6],
     /// max(0, max_k e_j,k/|ζ_j,k|) over |ζ_j,k| ≥ MP_LITERAL_MIN_OUTPUT.
-    literal: Eta,
+    literal: Vec6Of<T>,
     /// max(0, max_k (ζ_j,k − F_j)·sgn(F_j)).
-    beyond: Eta,
-    settled_sq: Eta,
+    beyond: Vec6Of<T>,
+    settled_sq: Vec6Of<T>,
     settled_n: usize,
-    peak: Eta,
-    effort: Tau,
-    chattering: Tau,
-    tau_peak: Tau,
-    prev_tau: Tau,
+    peak: Vec6Of<T>,
+    effort: Vec6Of<T>,
+    chattering: Vec6Of<T>,
+    tau_peak: Vec6Of<T>,
+    prev_tau: Vec6Of<T>,
     control_steps: usize,
-    saturated: usize,
+    /// Control steps flagged saturated (an integer, exact in f64 below 2⁵³).
+    saturated: T,
 }
 
 impl MetricsAccumulator {
@@ -241,7 +254,7 @@ impl MetricsAccumulator {
             tau_peak: z,
             prev_tau: z,
             control_steps: 0,
-            saturated: 0,
+            saturated: 0.0,
         })
     }
 
@@ -258,124 +271,20 @@ impl MetricsAccumulator {
     /// literal and textbook Mp stay 0 (use [`MetricsAccumulator::push_sample`] for them).
     #[inline]
     pub fn push_error(&mut self, e: &Eta) {
-        let k = self.samples;
-        // Half a step of tolerance so that t_s = 5 s on a 0.01-s grid includes t = 5 s.
-        let settled = k as f64 * self.step >= self.settle_time - 0.5 * self.step;
-        if k == 0 {
-            self.e0 = *e;
-        } else {
-            let hh = 0.5 * self.step;
-            let part = if self.prev_settled {
-                &mut self.track_steady
-            } else {
-                &mut self.track_transient
-            };
-            for j in 0..6 {
-                let (a, b) = (self.prev[j], e[j]);
-                let (sq, ab) = (hh * (a * a + b * b), hh * (a.abs() + b.abs()));
-                self.ise[j] += sq;
-                self.iae[j] += ab;
-                part[j] += sq + ab;
-            }
-        }
-        self.prev_settled = settled;
-        for j in 0..6 {
-            let s = -self.e0[j].signum() * e[j];
-            if s > self.crossing[j] {
-                self.crossing[j] = s;
-            }
-        }
-        if settled {
-            self.settled_n += 1;
-            for j in 0..6 {
-                self.settled_sq[j] += e[j] * e[j];
-                self.peak[j] = self.peak[j].max(e[j].abs());
-            }
-        }
-        self.prev = *e;
-        self.samples += 1;
+        self.push_error_lanes(e);
     }
 
     /// As [`MetricsAccumulator::push_error`], with the measured η_k (φ, ψ unwrapped) for the
     /// literal and textbook Mp.
     #[inline]
     pub fn push_sample(&mut self, e: &Eta, eta: &Eta) {
-        self.push_error(e);
-        for j in 0..6 {
-            let z = eta[j].abs();
-            // e/z > max, without a division per sample (z > 0 here).
-            if z >= MP_LITERAL_MIN_OUTPUT && e[j] > self.literal[j] * z {
-                self.literal[j] = e[j] / z;
-            }
-            let f = self.step_targets[j];
-            if f != 0.0 {
-                let d = eta[j] - f;
-                let d = if j >= 3 && d.abs() > PI {
-                    wrap_angle(d)
-                } else {
-                    d
-                };
-                let over = d * f.signum();
-                if over > self.beyond[j] {
-                    self.beyond[j] = over;
-                }
-            }
-        }
+        self.push_sample_lanes(e, eta);
     }
 
     /// The input τ_k applied over [t_k, t_k+1), and whether the controller saturated it.
     #[inline]
     pub fn push_control(&mut self, tau: &Tau, saturated: bool) {
-        for j in 0..6 {
-            let a = tau[j].abs();
-            self.effort[j] += self.step * a;
-            self.tau_peak[j] = self.tau_peak[j].max(a);
-            if self.control_steps > 0 {
-                self.chattering[j] += (tau[j] - self.prev_tau[j]).abs();
-            }
-        }
-        self.prev_tau = *tau;
-        self.control_steps += 1;
-        self.saturated += usize::from(saturated);
-    }
-
-    /// Mp_j of [`MpMode::Offset`] (percent).
-    #[inline]
-    fn mp_offset(&self) -> [f64; 6] {
-        std::array::from_fn(|j| {
-            let e0 = self.e0[j].abs();
-            if e0 < MP_EPSILON {
-                0.0
-            } else {
-                100.0 * self.crossing[j].max(0.0) / e0
-            }
-        })
-    }
-
-    /// Mp_j of [`MpMode::Literal`] (percent).
-    #[inline]
-    fn mp_literal(&self) -> [f64; 6] {
-        std::array::from_fn(|j| 100.0 * self.literal[j])
-    }
-
-    /// Mp_j of [`MpMode::Textbook`] (percent).
-    #[inline]
-    fn mp_textbook(&self) -> [f64; 6] {
-        std::array::from_fn(|j| {
-            let f = self.step_targets[j];
-            if f == 0.0 {
-                0.0
-            } else {
-                100.0 * self.beyond[j] / f.abs()
-            }
-        })
-    }
-
-    /// J of paper eq. (58) from its terms, the one expression [`MetricsAccumulator::finish`] and
-    /// [`MetricsAccumulator::cost_lower_bound`] share.
-    #[inline]
-    fn cost_of(ise: &[f64; 6], iae: &[f64; 6], mp: &[f64; 6]) -> f64 {
-        (0..6).map(|j| ise[j] + iae[j] + mp[j] / 4.0).sum()
+        self.push_control_lanes(tau, saturated);
     }
 
     /// A lower bound of the cost J (paper eq. (58)) that the run will have when it completes,
@@ -393,14 +302,7 @@ impl MetricsAccumulator {
     /// envelope later costs J_fail ≥ 1e5 instead (`closed_loop::CostBound`).
     #[inline]
     pub fn cost_lower_bound(&self) -> f64 {
-        let ise: [f64; 6] = std::array::from_fn(|j| self.ise[j]);
-        let iae: [f64; 6] = std::array::from_fn(|j| self.iae[j]);
-        let mp = match self.mp_mode {
-            MpMode::Offset => self.mp_offset(),
-            MpMode::Literal => std::array::from_fn(|j| 100.0 * (self.literal[j] * (1.0 - 1e-6))),
-            MpMode::Textbook => self.mp_textbook(),
-        };
-        Self::cost_of(&ise, &iae, &mp)
+        self.cost_lower_bound_lanes()
     }
 
     /// The metrics of the samples pushed so far.
@@ -416,7 +318,7 @@ impl MetricsAccumulator {
         };
         let ise = arr(&self.ise);
         let iae = arr(&self.iae);
-        let cost = Self::cost_of(&ise, &iae, &mp);
+        let cost = cost_of(&ise, &iae, &mp);
         let mp_quarter: f64 = mp.iter().map(|m| m / 4.0).sum();
         let n = self.settled_n as f64;
         let settled = self.settled_n > 0;
@@ -446,12 +348,194 @@ impl MetricsAccumulator {
             saturation_fraction: if self.control_steps == 0 {
                 0.0
             } else {
-                self.saturated as f64 / self.control_steps as f64
+                self.saturated / self.control_steps as f64
             },
             samples: self.samples,
             control_steps: self.control_steps,
         }
     }
+}
+
+impl<T: Real> MetricsAccumulator<T> {
+    /// Every lane a copy of `acc` (its settings and the samples it holds).
+    pub fn splat(acc: &MetricsAccumulator) -> Self {
+        acc.convert(T::splat)
+    }
+
+    /// Lane `i`'s accumulator (`i < T::LANES`).
+    pub fn lane(&self, i: usize) -> MetricsAccumulator {
+        self.convert(|x| x.lane(i))
+    }
+
+    /// The same accumulator with every accumulated value put through `v`.
+    fn convert<U: Real>(&self, v: impl Fn(T) -> U) -> MetricsAccumulator<U> {
+        let m = |x: &Vec6Of<T>| x.map(&v);
+        MetricsAccumulator {
+            step: self.step,
+            settle_time: self.settle_time,
+            samples: self.samples,
+            e0: m(&self.e0),
+            prev: m(&self.prev),
+            ise: m(&self.ise),
+            iae: m(&self.iae),
+            track_transient: m(&self.track_transient),
+            track_steady: m(&self.track_steady),
+            prev_settled: self.prev_settled,
+            crossing: m(&self.crossing),
+            mp_mode: self.mp_mode,
+            step_targets: self.step_targets,
+            literal: m(&self.literal),
+            beyond: m(&self.beyond),
+            settled_sq: m(&self.settled_sq),
+            settled_n: self.settled_n,
+            peak: m(&self.peak),
+            effort: m(&self.effort),
+            chattering: m(&self.chattering),
+            tau_peak: m(&self.tau_peak),
+            prev_tau: m(&self.prev_tau),
+            control_steps: self.control_steps,
+            saturated: v(self.saturated),
+        }
+    }
+
+    /// [`push_error`](MetricsAccumulator::push_error) of every lane: lane i's error `e`.
+    #[inline(always)]
+    pub fn push_error_lanes(&mut self, e: &Vec6Of<T>) {
+        let k = self.samples;
+        // Half a step of tolerance so that t_s = 5 s on a 0.01-s grid includes t = 5 s.
+        let settled = k as f64 * self.step >= self.settle_time - 0.5 * self.step;
+        if k == 0 {
+            self.e0 = *e;
+        } else {
+            let hh = T::splat(0.5 * self.step);
+            let part = if self.prev_settled {
+                &mut self.track_steady
+            } else {
+                &mut self.track_transient
+            };
+            for j in 0..6 {
+                let (a, b) = (self.prev[j], e[j]);
+                let (sq, ab) = (hh * (a * a + b * b), hh * (a.abs() + b.abs()));
+                self.ise[j] += sq;
+                self.iae[j] += ab;
+                part[j] += sq + ab;
+            }
+        }
+        self.prev_settled = settled;
+        for j in 0..6 {
+            let s = -self.e0[j].signum() * e[j];
+            self.crossing[j] = T::select(s.gt(self.crossing[j]), s, self.crossing[j]);
+        }
+        if settled {
+            self.settled_n += 1;
+            for j in 0..6 {
+                self.settled_sq[j] += e[j] * e[j];
+                self.peak[j] = self.peak[j].max(e[j].abs());
+            }
+        }
+        self.prev = *e;
+        self.samples += 1;
+    }
+
+    /// [`push_sample`](MetricsAccumulator::push_sample) of every lane: lane i's error `e`
+    /// and measured `eta`.
+    #[inline(always)]
+    pub fn push_sample_lanes(&mut self, e: &Vec6Of<T>, eta: &Vec6Of<T>) {
+        self.push_error_lanes(e);
+        for j in 0..6 {
+            let z = eta[j].abs();
+            // e/z > max, without a division per sample where no lane updates (z > 0 there).
+            let up = z.ge(T::splat(MP_LITERAL_MIN_OUTPUT)) & e[j].gt(self.literal[j] * z);
+            if up.any() {
+                self.literal[j] = T::select(up, e[j] / z, self.literal[j]);
+            }
+            let f = self.step_targets[j];
+            if f != 0.0 {
+                let mut d = eta[j] - T::splat(f);
+                if j >= 3 {
+                    let far = d.abs().gt(T::splat(PI));
+                    if far.any() {
+                        d = T::select(far, d.map(wrap_angle), d);
+                    }
+                }
+                let over = d * T::splat(f.signum());
+                self.beyond[j] = T::select(over.gt(self.beyond[j]), over, self.beyond[j]);
+            }
+        }
+    }
+
+    /// [`push_control`](MetricsAccumulator::push_control) of every lane: lane i's input
+    /// `tau`, and whether lane i's controller saturated it.
+    #[inline(always)]
+    pub fn push_control_lanes(&mut self, tau: &Vec6Of<T>, saturated: T::Mask) {
+        for j in 0..6 {
+            let a = tau[j].abs();
+            self.effort[j] += T::splat(self.step) * a;
+            self.tau_peak[j] = self.tau_peak[j].max(a);
+            if self.control_steps > 0 {
+                self.chattering[j] += (tau[j] - self.prev_tau[j]).abs();
+            }
+        }
+        self.prev_tau = *tau;
+        self.control_steps += 1;
+        self.saturated += T::select(saturated, T::one(), T::zero());
+    }
+
+    /// [`cost_lower_bound`](MetricsAccumulator::cost_lower_bound) of every lane.
+    #[inline(always)]
+    pub fn cost_lower_bound_lanes(&self) -> T {
+        let ise: [T; 6] = std::array::from_fn(|j| self.ise[j]);
+        let iae: [T; 6] = std::array::from_fn(|j| self.iae[j]);
+        let mp = match self.mp_mode {
+            MpMode::Offset => self.mp_offset(),
+            MpMode::Literal => {
+                std::array::from_fn(|j| T::splat(100.0) * (self.literal[j] * T::splat(1.0 - 1e-6)))
+            }
+            MpMode::Textbook => self.mp_textbook(),
+        };
+        cost_of(&ise, &iae, &mp)
+    }
+
+    /// Mp_j of [`MpMode::Offset`] (percent).
+    #[inline]
+    fn mp_offset(&self) -> [T; 6] {
+        std::array::from_fn(|j| {
+            let e0 = self.e0[j].abs();
+            let mp = T::splat(100.0) * self.crossing[j].max(T::zero()) / e0;
+            T::select(e0.lt(T::splat(MP_EPSILON)), T::zero(), mp)
+        })
+    }
+
+    /// Mp_j of [`MpMode::Literal`] (percent).
+    #[inline]
+    fn mp_literal(&self) -> [T; 6] {
+        std::array::from_fn(|j| T::splat(100.0) * self.literal[j])
+    }
+
+    /// Mp_j of [`MpMode::Textbook`] (percent).
+    #[inline]
+    fn mp_textbook(&self) -> [T; 6] {
+        std::array::from_fn(|j| {
+            let f = self.step_targets[j];
+            if f == 0.0 {
+                T::zero()
+            } else {
+                T::splat(100.0) * self.beyond[j] / T::splat(f.abs())
+            }
+        })
+    }
+}
+
+/// J of paper eq. (58) from its terms, the one expression [`MetricsAccumulator::finish`] and
+/// [`MetricsAccumulator::cost_lower_bound`] share (summed from −0 in DOF order, as
+/// `Iterator::sum` of `f64` does).
+#[inline]
+fn cost_of<T: Real>(ise: &[T; 6], iae: &[T; 6], mp: &[T; 6]) -> T {
+    let mut total = T::splat(-0.0);
+    for j in 0..6 {
+        total += ise[j] + iae[j] + mp[j] / T::splat(4.0);
+    }
+    total
 }
 
 #[cfg(test)]
@@ -679,5 +763,55 @@ mod tests {
         assert!(short.cost > 0.0);
         assert!(MetricsAccumulator::new(0.0, 1.0).is_err());
         assert!(MetricsAccumulator::new(0.01, -1.0).is_err());
+    }
+
+    /// Four runs' samples pushed in lanes give each run's accumulator bit for bit: every
+    /// metric, the lower bound at every step, in each Mp definition, with samples that cross
+    /// zero, saturate now and then, sit below the literal Mp's output floor and wrap angles.
+    #[test]
+    fn lanes_accumulate_what_each_run_accumulates() {
+        use auvlab_simd::{F64x4, Mask4};
+        let mut rng = crate::testing::TestRng(0x2545_f491_4f6c_dd1d);
+        let mut rnd = move || rng.sym();
+        let targets = [4.0, 0.0, -1.5, 0.0, 0.1, -3.0];
+        for mode in [MpMode::Offset, MpMode::Literal, MpMode::Textbook] {
+            let one = MetricsAccumulator::new(0.01, 0.5)
+                .unwrap()
+                .with_mp(mode, targets);
+            let mut runs = [one.clone(), one.clone(), one.clone(), one.clone()];
+            let mut lanes = MetricsAccumulator::<F64x4>::splat(&one);
+            for k in 0..300 {
+                let scale = [0.05, 1.0, 4.0, 0.5];
+                let es: Vec<Eta> = (0..4)
+                    .map(|i| Eta::from_fn(|_, _| scale[i] * rnd()))
+                    .collect();
+                let etas: Vec<Eta> = (0..4)
+                    .map(|i| Eta::from_fn(|_, _| 4.0 * scale[i] * rnd()))
+                    .collect();
+                let taus: Vec<Tau> = (0..4).map(|_| Tau::from_fn(|_, _| 100.0 * rnd())).collect();
+                let sat = [k % 3 == 0, k % 5 == 0, false, true];
+                let pack = |v: &[Eta]| Vec6Of::<F64x4>::from_fn(|j, _| F64x4::from_fn(|i| v[i][j]));
+                lanes.push_sample_lanes(&pack(&es), &pack(&etas));
+                lanes.push_control_lanes(&pack(&taus), Mask4::new(sat));
+                let lb = lanes.cost_lower_bound_lanes();
+                for (i, r) in runs.iter_mut().enumerate() {
+                    r.push_sample(&es[i], &etas[i]);
+                    r.push_control(&taus[i], sat[i]);
+                    assert_eq!(
+                        lb.lane(i).to_bits(),
+                        r.cost_lower_bound().to_bits(),
+                        "{mode:?} step {k} lane {i}"
+                    );
+                }
+            }
+            for (i, r) in runs.iter().enumerate() {
+                assert_eq!(
+                    format!("{:?}", lanes.lane(i).finish()),
+                    format!("{:?}", r.finish()),
+                    "{mode:?} lane {i}"
+                );
+                assert_eq!(&lanes.lane(i), r);
+            }
+        }
     }
 }

@@ -9,7 +9,7 @@ use auv_core::{
 };
 use auv_dynamics::{Remus, RemusParams};
 use auv_sim::{
-    BoundedRun, ClosedLoopSettings, CostBound, DisturbanceSampling, LaneCase, Trajectory,
+    BoundedRun, ClosedLoopSettings, CostBound, DisturbanceSampling, LaneCase, MpMode, Trajectory,
     run_closed_loop, run_closed_loop_bounded, run_closed_loop_lanes,
 };
 use auvlab_simd::{F64x4, Mask, Real};
@@ -222,6 +222,27 @@ fn lanes_equal_one_runs_bit_for_bit() {
                 [None, Some(2.0), Some(1e9), None],
             );
         }
+    }
+}
+
+/// The metrics accumulate in the lanes: each Mp definition (the literal one with a step
+/// target where the offset one has none, so every branch of the accumulator runs), the
+/// cost bound computed from it, bit for bit the one-run metrics.
+#[test]
+fn every_mp_definition_in_lanes_is_the_one_run_one() {
+    let reference = Trajectory::by_name("paper").unwrap();
+    let base = ClosedLoopSettings::for_trajectory(&reference).with_duration(12.0);
+    let plant = Remus::prestero();
+    let targets = [4.0, 0.0, -1.5, 0.0, 0.1, -0.3];
+    for mp in [MpMode::Offset, MpMode::Literal, MpMode::Textbook] {
+        let settings = base.with_mp(mp, targets);
+        check(&plant, &Sea { current: true }, &settings, [None; 4]);
+        check(
+            &plant,
+            &Sea { current: true },
+            &settings,
+            [None, Some(2.0), Some(1e9), None],
+        );
     }
 }
 
