@@ -256,27 +256,14 @@ impl<const N: usize, T: Real> Grid2Network<N, T> {
         let all = live.all();
         let keep = T::one() - T::splat(dt) * gamma * sigma;
         let push = T::splat(dt) * gamma * s;
-        // ‖Ŵ‖² in N partial sums (one per column), so the loop runs in SSE2 pairs.
-        let mut norm2 = [T::zero(); N];
-        // (Two copies of the loop, so that the common one has no select in it and
-        // vectorises over the lanes.)
-        if all {
-            for (w_row, &ga) in self.weights.iter_mut().zip(&self.g[0]) {
-                let pa = push * ga;
-                for ((w, &gb), n2) in w_row.iter_mut().zip(&self.g[1]).zip(norm2.iter_mut()) {
-                    *w = *w * keep - pa * gb;
-                    *n2 += *w * *w;
-                }
-            }
+        // ‖Ŵ‖² in N partial sums (one per column), so the loop runs in SSE2 pairs. The loop
+        // is compiled twice, so that the common case (every lane adapts) has no select in it
+        // and vectorises over the lanes.
+        let norm2 = if all {
+            self.update_weights(keep, push, |_, new| new)
         } else {
-            for (w_row, &ga) in self.weights.iter_mut().zip(&self.g[0]) {
-                let pa = push * ga;
-                for ((w, &gb), n2) in w_row.iter_mut().zip(&self.g[1]).zip(norm2.iter_mut()) {
-                    *w = T::select(live, *w * keep - pa * gb, *w);
-                    *n2 += *w * *w;
-                }
-            }
-        }
+            self.update_weights(keep, push, |old, new| T::select(live, new, old))
+        };
         // The column sums in order from 0 (as `Iterator::sum`; the partial sums are ≥ +0).
         let mut total = T::zero();
         for n2 in norm2 {
@@ -291,6 +278,20 @@ impl<const N: usize, T: Real> Grid2Network<N, T> {
                 }
             }
         }
+    }
+
+    /// Ŵ_ab ← `pick`(Ŵ_ab, Ŵ_ab·keep − push·g₀,a·g₁,b), and the column sums of the new Ŵ².
+    #[inline(always)]
+    fn update_weights(&mut self, keep: T, push: T, pick: impl Fn(T, T) -> T) -> [T; N] {
+        let mut norm2 = [T::zero(); N];
+        for (w_row, &ga) in self.weights.iter_mut().zip(&self.g[0]) {
+            let pa = push * ga;
+            for ((w, &gb), n2) in w_row.iter_mut().zip(&self.g[1]).zip(norm2.iter_mut()) {
+                *w = pick(*w, *w * keep - pa * gb);
+                *n2 += *w * *w;
+            }
+        }
+        norm2
     }
 
     /// The two input axes.
