@@ -72,7 +72,8 @@ pub use reference::{PaperCase1, Prefilter, Spiral, StraightLine, Trajectory};
 pub use replay::{ForceRecord, Replay};
 pub use spec::CaseSpec;
 pub use tuning::{
-    Progress, SimulationCounts, TuneReport, TuneSettings, TuningProblem, tune, tune_with,
+    LaneRound, LaneTask, Progress, SimulationCounts, TuneReport, TuneSettings, TuningProblem, tune,
+    tune_with, tune_with_lane_trace,
 };
 
 /// Default per-axis limits of the generalised force τ, a property of the vehicle: see

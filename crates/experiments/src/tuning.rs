@@ -34,7 +34,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use smc_controller::{AnsController, AnsLanes};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 /// The cost of a candidate the controller refuses to build (cannot happen for a decoded
 /// in-bounds vector; kept finite and equal to the worst failure penalty, J_fail at t = 0).
@@ -57,6 +58,43 @@ pub struct TuningProblem<'a> {
     bounds: Bounds,
     counts: Counters,
     lanes: bool,
+    /// The lane trace, when it is recorded ([`TuningProblem::with_lane_trace`]).
+    trace: Option<Trace>,
+}
+
+/// The recorded rounds, and the number of population evaluations started.
+#[derive(Default)]
+struct Trace {
+    rounds: Mutex<Vec<LaneRound>>,
+    evaluations: AtomicUsize,
+}
+
+/// One round of a lane-batched population evaluation, as [`TuningProblem::lane_trace`]
+/// records it: the tasks that ran side by side on the threads.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LaneRound {
+    /// Which population evaluation (0, 1, … in the order they started; a population whose
+    /// every candidate was rejected has no round).
+    pub evaluation: usize,
+    /// The round within it (0: every case of the exact candidates and the first case of the
+    /// bounded ones; then the next case of the bounded candidates still undecided).
+    pub round: usize,
+    /// The round's tasks, in task order.
+    pub tasks: Vec<LaneTask>,
+}
+
+/// One task of a [`LaneRound`]: the runs of one case in the lanes of one batch, or one run on
+/// its own.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LaneTask {
+    /// The case (an index into the problem's cases).
+    pub case: usize,
+    /// `true`: a batch (one run per lane); `false`: one run on the one-run path.
+    pub batched: bool,
+    /// The integration steps each run took (a run stopped at its bound: the steps up to
+    /// there; 0 for a run that returned an error, which checked runs do not), in lane order;
+    /// a batch lasts as long as its longest run.
+    pub steps: Vec<usize>,
 }
 
 /// Work counters of a [`TuningProblem`] (relaxed atomics: evaluations run in parallel).
@@ -98,7 +136,26 @@ impl<'a> TuningProblem<'a> {
             bounds,
             counts: Counters::default(),
             lanes: true,
+            trace: None,
         })
+    }
+
+    /// The same problem recording, when `on`, which runs went into which lane batches
+    /// ([`TuningProblem::lane_trace`]): a diagnostic of how well the lanes are used (their
+    /// occupancy, the runs left to go one by one). Recording changes no result.
+    pub fn with_lane_trace(mut self, on: bool) -> Self {
+        self.trace = on.then(Trace::default);
+        self
+    }
+
+    /// The rounds of every lane-batched population evaluation so far, in the order they ran
+    /// (empty unless [`TuningProblem::with_lane_trace`] is on and the populations run in
+    /// lanes: ANS or ANFSGA, [`TuningProblem::with_lanes`] on).
+    pub fn lane_trace(&self) -> Vec<LaneRound> {
+        self.trace
+            .as_ref()
+            .map(|t| t.rounds.lock().unwrap_or_else(|e| e.into_inner()).clone())
+            .unwrap_or_default()
     }
 
     /// The same problem with the lane-batched evaluation of ANS and ANFSGA populations on
@@ -263,7 +320,7 @@ struct Candidate<C> {
 /// One unit of work of a round of [`TuningProblem::evaluate_in_lanes`]: four candidates on
 /// a case in the lanes of one batch, or one candidate on its own (a case's last one to
 /// three: a batch that is not full costs as much as a full one).
-enum LaneTask {
+enum Work {
     Lanes { case: usize, members: [usize; 4] },
     One { case: usize, member: usize },
 }
@@ -330,6 +387,10 @@ impl TuningProblem<'_> {
             }
         };
         // Building a controller can cost a fair part of a run (ANFSGA's): in parallel too.
+        let evaluation = self
+            .trace
+            .as_ref()
+            .map(|t| t.evaluations.fetch_add(1, Ordering::Relaxed));
         let mut candidates: Vec<Candidate<K::One>> = if parallel {
             xs.par_chunks_exact(d).zip(bounds).map(build).collect()
         } else {
@@ -363,10 +424,10 @@ impl TuningProblem<'_> {
                 let mut groups = members.chunks_exact(F64x4::LANES);
                 for g in groups.by_ref() {
                     let members = [g[0], g[1], g[2], g[3]];
-                    tasks.push(LaneTask::Lanes { case, members });
+                    tasks.push(Work::Lanes { case, members });
                 }
                 for &member in groups.remainder() {
-                    singles.push(LaneTask::One { case, member });
+                    singles.push(Work::One { case, member });
                 }
             }
             tasks.append(&mut singles);
@@ -375,9 +436,9 @@ impl TuningProblem<'_> {
             }
             let rule =
                 |c: &Candidate<K::One>| c.bound.map(|b| CostBound::new(b, c.prefix, divisor));
-            let run_task = |task: &LaneTask| -> Vec<Option<BoundedRun>> {
+            let run_task = |task: &Work| -> Vec<Option<BoundedRun>> {
                 match *task {
-                    LaneTask::Lanes { case, members } => {
+                    Work::Lanes { case, members } => {
                         let ctrls = members.map(|i| &candidates[i].controllers[case]);
                         let lane_bounds = members.map(|i| rule(&candidates[i]));
                         match K::run(&self.cases[case], ctrls, &lane_bounds) {
@@ -385,7 +446,7 @@ impl TuningProblem<'_> {
                             None => vec![None; F64x4::LANES],
                         }
                     }
-                    LaneTask::One { case, member } => {
+                    Work::One { case, member } => {
                         let c = &candidates[member];
                         let mut ctrl = c.controllers[case].clone();
                         let run = match rule(c) {
@@ -406,10 +467,39 @@ impl TuningProblem<'_> {
             } else {
                 tasks.iter().map(run_task).collect()
             };
+            if let (Some(trace), Some(evaluation)) = (&self.trace, evaluation) {
+                let traced = tasks
+                    .iter()
+                    .zip(&outcomes)
+                    .map(|(task, outcome)| LaneTask {
+                        case: match *task {
+                            Work::Lanes { case, .. } | Work::One { case, .. } => case,
+                        },
+                        batched: matches!(task, Work::Lanes { .. }),
+                        steps: outcome
+                            .iter()
+                            .map(|r| match r {
+                                Some(BoundedRun::Complete(r)) => r.steps,
+                                Some(BoundedRun::Stopped { steps, .. }) => *steps,
+                                None => 0,
+                            })
+                            .collect(),
+                    })
+                    .collect();
+                trace
+                    .rounds
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .push(LaneRound {
+                        evaluation,
+                        round,
+                        tasks: traced,
+                    });
+            }
             for (task, outcome) in tasks.iter().zip(outcomes) {
                 let (case, members): (usize, &[usize]) = match task {
-                    LaneTask::Lanes { case, members } => (*case, members),
-                    LaneTask::One { case, member } => (*case, std::slice::from_ref(member)),
+                    Work::Lanes { case, members } => (*case, members),
+                    Work::One { case, member } => (*case, std::slice::from_ref(member)),
                 };
                 for (&i, run) in members.iter().zip(outcome) {
                     let c = &mut candidates[i];
@@ -594,15 +684,49 @@ pub fn tune_with(
     resume: Option<serde_json::Value>,
     bound_aware: bool,
 ) -> Result<TuneReport, ExperimentError> {
-    let space = TunableSpace::of(&settings.controller)?;
+    let problem = TuningProblem::new(cases, TunableSpace::of(&settings.controller)?)?;
+    tune_problem(
+        &problem,
+        settings,
+        progress,
+        checkpoint,
+        resume,
+        bound_aware,
+    )
+}
+
+/// [`tune_with`] (bound-aware, no checkpoints) with the lane trace on
+/// ([`TuningProblem::with_lane_trace`]): the same report bit for bit, and the lane batches of
+/// every population it evaluated.
+pub fn tune_with_lane_trace(
+    cases: &[Case],
+    settings: &TuneSettings,
+    progress: Progress<'_>,
+) -> Result<(TuneReport, Vec<LaneRound>), ExperimentError> {
+    let problem =
+        TuningProblem::new(cases, TunableSpace::of(&settings.controller)?)?.with_lane_trace(true);
+    let report = tune_problem(&problem, settings, progress, None, None, true)?;
+    Ok((report, problem.lane_trace()))
+}
+
+/// The body of [`tune_with`] on a prepared problem.
+fn tune_problem(
+    problem: &TuningProblem<'_>,
+    settings: &TuneSettings,
+    progress: Progress<'_>,
+    checkpoint: Option<&mut dyn FnMut(serde_json::Value)>,
+    resume: Option<serde_json::Value>,
+    bound_aware: bool,
+) -> Result<TuneReport, ExperimentError> {
+    let cases = problem.cases;
+    let space = &problem.space;
     let start = space.encode(&space.hand_set)?;
-    let problem = TuningProblem::new(cases, space)?;
     let config = settings
         .algorithm
         .configure(settings.algorithm_params.as_ref())
         .map_err(ExperimentError::Optimiser)?;
     let run = Runner {
-        problem: &problem,
+        problem,
         settings,
         start: if settings.warm_start {
             vec![start.clone()]

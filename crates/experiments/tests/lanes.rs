@@ -117,6 +117,107 @@ fn anfsga_lanes_equal_one_runs_on_a_population() {
     auvlab_simd::force_portable(false);
 }
 
+/// The lane trace records every run of a population evaluation, in batches of four per case
+/// and round and the rest one by one, and recording it changes no cost.
+#[test]
+fn the_lane_trace_accounts_for_every_run() {
+    let cases = [case(101, 6.0, 0.01), case(102, 6.0, 0.05)];
+    let space = TunableSpace::of("ans").unwrap();
+    let n = 23;
+    let xs = population(&space, n, 0x7ace);
+    let traced = TuningProblem::new(&cases, space.clone())
+        .unwrap()
+        .with_lane_trace(true);
+    let plain = TuningProblem::new(&cases, space).unwrap();
+    let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+    traced.cost_batch(&xs, &mut a, true);
+    plain.cost_batch(&xs, &mut b, true);
+    assert_eq!(
+        a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+        b.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    );
+    let bounds: Vec<f64> = a.iter().map(|v| 0.8 * v).collect();
+    let (mut c, mut d) = (
+        vec![Evaluated::Exact(0.0); n],
+        vec![Evaluated::Exact(0.0); n],
+    );
+    traced.cost_batch_bounded(&xs, &bounds, &mut c, true);
+    plain.cost_batch_bounded(&xs, &bounds, &mut d, true);
+    assert_eq!(bits(&c), bits(&d));
+    assert!(plain.lane_trace().is_empty());
+
+    let trace = traced.lane_trace();
+    // The exact evaluation is one round: every case of every candidate, 5 batches and 3
+    // runs on their own per case.
+    let exact: Vec<_> = trace.iter().filter(|r| r.evaluation == 0).collect();
+    assert_eq!(exact.len(), 1);
+    for case in 0..cases.len() {
+        let tasks: Vec<_> = exact[0].tasks.iter().filter(|t| t.case == case).collect();
+        assert_eq!(tasks.iter().filter(|t| t.batched).count(), n / 4);
+        assert_eq!(tasks.iter().filter(|t| !t.batched).count(), n % 4);
+    }
+    // The bounded evaluation: a round per case at most, the second for fewer candidates.
+    let bounded: Vec<_> = trace.iter().filter(|r| r.evaluation == 1).collect();
+    assert!(!bounded.is_empty() && bounded.len() <= cases.len());
+    assert_eq!(trace.len(), exact.len() + bounded.len());
+    for r in &trace {
+        for t in &r.tasks {
+            assert_eq!(t.steps.len(), if t.batched { 4 } else { 1 });
+        }
+    }
+    // Every run the counters count, with its steps.
+    let counts = traced.simulation_counts();
+    let runs: usize = trace
+        .iter()
+        .flat_map(|r| &r.tasks)
+        .map(|t| t.steps.len())
+        .sum();
+    let steps: usize = trace
+        .iter()
+        .flat_map(|r| &r.tasks)
+        .flat_map(|t| &t.steps)
+        .sum();
+    assert_eq!((runs as u64, steps as u64), (counts.runs, counts.steps));
+    assert_eq!(counts, plain.simulation_counts());
+}
+
+/// A tuning run with the lane trace on reports what it reports without, bit for bit.
+#[test]
+fn a_traced_tuning_run_is_the_untraced_one() {
+    let cases = [case(101, 3.0, 0.01)];
+    let settings = experiments::TuneSettings {
+        controller: "ans".into(),
+        algorithm: metaheuristics::study::Algorithm::Igwo,
+        algorithm_params: None,
+        population: 6,
+        iterations: 2,
+        seed: 5,
+        evaluation: metaheuristics::Evaluation::Parallel,
+        warm_start: true,
+        checkpoint_every: 0,
+    };
+    let (mut a, mut b) = (|_: &_| {}, |_: &_| {});
+    let records = experiments::Progress::Records;
+    let plain = experiments::tune_with(&cases, &settings, records(&mut a), None, None, true);
+    let (traced, trace) =
+        experiments::tune_with_lane_trace(&cases, &settings, records(&mut b)).unwrap();
+    let plain = plain.unwrap();
+    assert_eq!(traced.optimiser.history, plain.optimiser.history);
+    assert_eq!(
+        traced.optimiser.best_position,
+        plain.optimiser.best_position
+    );
+    assert_eq!(traced.cost.to_bits(), plain.cost.to_bits());
+    assert_eq!(traced.simulated, plain.simulated);
+    // The warm-started initial population and two iterations, each with its batch of four.
+    assert_eq!(trace.iter().map(|r| r.evaluation).max(), Some(2));
+    assert!(
+        trace
+            .iter()
+            .all(|r| r.tasks.iter().filter(|t| t.batched).count() == 1)
+    );
+}
+
 /// What [`optimise`] compares, as bits: history, best position, best cost, evaluations, and
 /// the simulation counters (runs, steps, stopped runs).
 type Outcome = (Vec<u64>, Vec<u64>, u64, u64, (u64, u64, u64));
