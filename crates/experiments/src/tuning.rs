@@ -467,25 +467,54 @@ impl TuningProblem<'_> {
             } else {
                 tasks.iter().map(run_task).collect()
             };
-            if let (Some(trace), Some(evaluation)) = (&self.trace, evaluation) {
-                let traced = tasks
-                    .iter()
-                    .zip(&outcomes)
-                    .map(|(task, outcome)| LaneTask {
-                        case: match *task {
-                            Work::Lanes { case, .. } | Work::One { case, .. } => case,
-                        },
+            // The round's lane trace, when it is recorded, from the runs as they are applied.
+            let mut traced = evaluation.map(|_| Vec::with_capacity(tasks.len()));
+            for (task, outcome) in tasks.iter().zip(outcomes) {
+                let (case, members): (usize, &[usize]) = match task {
+                    Work::Lanes { case, members } => (*case, members),
+                    Work::One { case, member } => (*case, std::slice::from_ref(member)),
+                };
+                let mut steps_of = Vec::new();
+                for (&i, run) in members.iter().zip(outcome) {
+                    let c = &mut candidates[i];
+                    let steps = match run {
+                        Some(BoundedRun::Complete(r)) => {
+                            self.count(r.steps, false);
+                            if c.bound.is_some() {
+                                c.prefix += r.cost();
+                                c.next += 1;
+                            }
+                            let steps = r.steps;
+                            c.runs[case] = Some(r);
+                            steps
+                        }
+                        Some(BoundedRun::Stopped {
+                            lower_bound, steps, ..
+                        }) => {
+                            self.count(steps, true);
+                            c.result = Some(Evaluated::AtLeast(lower_bound));
+                            steps
+                        }
+                        // Cannot happen for checked runs; the exact path's answer to an error.
+                        None => {
+                            c.result = Some(Evaluated::Exact(REJECTED_COST));
+                            0
+                        }
+                    };
+                    if traced.is_some() {
+                        steps_of.push(steps);
+                    }
+                }
+                if let Some(t) = &mut traced {
+                    t.push(LaneTask {
+                        case,
                         batched: matches!(task, Work::Lanes { .. }),
-                        steps: outcome
-                            .iter()
-                            .map(|r| match r {
-                                Some(BoundedRun::Complete(r)) => r.steps,
-                                Some(BoundedRun::Stopped { steps, .. }) => *steps,
-                                None => 0,
-                            })
-                            .collect(),
-                    })
-                    .collect();
+                        steps: steps_of,
+                    });
+                }
+            }
+            if let (Some(trace), Some(evaluation), Some(tasks)) = (&self.trace, evaluation, traced)
+            {
                 trace
                     .rounds
                     .lock()
@@ -493,35 +522,8 @@ impl TuningProblem<'_> {
                     .push(LaneRound {
                         evaluation,
                         round,
-                        tasks: traced,
+                        tasks,
                     });
-            }
-            for (task, outcome) in tasks.iter().zip(outcomes) {
-                let (case, members): (usize, &[usize]) = match task {
-                    Work::Lanes { case, members } => (*case, members),
-                    Work::One { case, member } => (*case, std::slice::from_ref(member)),
-                };
-                for (&i, run) in members.iter().zip(outcome) {
-                    let c = &mut candidates[i];
-                    match run {
-                        Some(BoundedRun::Complete(r)) => {
-                            self.count(r.steps, false);
-                            if c.bound.is_some() {
-                                c.prefix += r.cost();
-                                c.next += 1;
-                            }
-                            c.runs[case] = Some(r);
-                        }
-                        Some(BoundedRun::Stopped {
-                            lower_bound, steps, ..
-                        }) => {
-                            self.count(steps, true);
-                            c.result = Some(Evaluated::AtLeast(lower_bound));
-                        }
-                        // Cannot happen for checked runs; the exact path's answer to an error.
-                        None => c.result = Some(Evaluated::Exact(REJECTED_COST)),
-                    }
-                }
             }
         }
         candidates
